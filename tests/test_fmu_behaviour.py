@@ -202,9 +202,15 @@ def _rss_kib() -> int:
         return next(int(line.split()[1]) for line in f if line.startswith("VmRSS:"))
 
 
-def _cycle_growth_kib(fmu_path, cycles: int) -> int:
-    """RSS growth over ``cycles`` fmi2Instantiate/fmi2FreeInstance pairs after a warm-up,
-    with the C heap trimmed so that freed memory is not counted."""
+def _cycle_growth(fmu_path, cycles: int, warm_up: int = 2000) -> tuple[int, int]:
+    """(RSS growth in KiB, growth of Python's allocated blocks) over ``cycles``
+    fmi2Instantiate/fmi2FreeInstance pairs after ``warm_up`` pairs, with the C heap trimmed so
+    that freed memory is not counted. An object leaked per instance adds >= 1 block per cycle.
+
+    The warm-up is long because the pythonfmu FMU's RSS takes one step of ~0.5 MiB within its
+    first ~1,000 cycles (the interpreter's allocator touching a fresh arena; malloc's bytes in
+    use and Python's block count stay flat) and is flat after it: a leak grows every window.
+    """
     libc = ctypes.CDLL("libc.so.6")
     fmu = load_fmu(fmu_path)
     inst = fmu.instantiate("cycles")
@@ -218,28 +224,25 @@ def _cycle_growth_kib(fmu_path, cycles: int) -> int:
         gc.collect()
         libc.malloc_trim(0)
 
-    cycle(200)  # warm-up: allocator pools and interpreter caches settle
-    before = _rss_kib()
+    cycle(warm_up)  # allocator pools and interpreter caches settle
+    rss, blocks = _rss_kib(), sys.getallocatedblocks()
     cycle(cycles)
-    return _rss_kib() - before
+    return _rss_kib() - rss, sys.getallocatedblocks() - blocks
 
 
 # one leaked C instance is ~0.4 KiB (1000 cycles -> ~400 KiB); the bound catches that
 GROWTH_BOUND_KIB = 128
 
 
-def test_c_fmu_instantiate_free_cycles_do_not_grow_memory(fmus):
-    growth = _cycle_growth_kib(fmus["c"], 1000)
-    assert growth < GROWTH_BOUND_KIB, f"RSS grew by {growth} KiB over 1000 instantiate/free cycles"
+# an object leaked per instance adds 1000 blocks over 1000 cycles (pythonfmu 0.7 unpatched: ~14,000)
+BLOCK_BOUND = 500
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "pythonfmu 0.7's loader leaks ~1.1 KiB per fmi2Instantiate in its C++ (findClass: the MRO list "
-    "and repr strings of the slave class, the sys.path string); measured ~1.0-1.2 MiB per 1000 cycles. "
-    "Our own objects are freed: see the next test and docs/fmu.md"))
-def test_pythonfmu_fmu_instantiate_free_cycles_do_not_grow_memory(fmus):
-    growth = _cycle_growth_kib(fmus["py"], 1000)
+@pytest.mark.parametrize("kind", ["c", "py"])
+def test_instantiate_free_cycles_do_not_grow_memory(fmus, kind):
+    growth, blocks = _cycle_growth(fmus[kind], 1000)
     assert growth < GROWTH_BOUND_KIB, f"RSS grew by {growth} KiB over 1000 instantiate/free cycles"
+    assert blocks < BLOCK_BOUND, f"{blocks} more Python blocks after 1000 instantiate/free cycles"
 
 
 def test_pythonfmu_fmu_cycles_leave_no_slave_class_or_path_of_ours_behind(fmus):

@@ -34,16 +34,36 @@ from .joint import JointOnPlate, PlateInputs
 _PY_TYPES = {"Real": Real, "Integer": Integer}
 
 
-def _drop_repeated_path(resources: str | None) -> None:
-    """Keep one sys.path entry for the FMU's resources folder.
+#: The resources folders' sys.path entries that this process keeps (resources -> the kept string).
+_KEPT_PATHS: dict[str, str] = {}
 
-    pythonfmu 0.7 inserts that folder at the front of sys.path on every fmi2Instantiate and
-    never removes it, so without this a host that instantiates the FMU 1,000 times carries
-    1,000 copies, and every later import in the process walks them all.
+#: sys.getrefcount of a string that pythonfmu 0.7 has just inserted into sys.path, read through
+#: one local name: the list, pythonfmu's leaked reference, the local name, getrefcount's argument.
+_FRESH_INSERT_REFS = 4
+
+
+def _adopt_path_entry(resources: str | None) -> None:
+    """Give back the reference pythonfmu 0.7 leaks with each sys.path insertion, keep one entry.
+
+    pythonfmu 0.7's PySlaveInstance constructor inserts the resources folder at the front of
+    sys.path on every fmi2Instantiate with ``PyList_Insert(path, 0, PyUnicode_FromString(...))``,
+    never releases the new string and never removes it, then constructs this slave. So when
+    ``sys.path[0]`` is that folder, carries exactly that one extra reference and is not the entry
+    we keep, it was inserted just now: release the leaked reference (Py_DecRef) and drop the
+    entry if an earlier one exists. Any other count (a pythonfmu that fixed the leak, a Python
+    whose counts differ, fmi2Reset, which re-runs this constructor without inserting) leaves
+    the reference alone: leaking a string is safe, releasing one twice is not.
     """
-    if resources and sys.path.count(resources) > 1:
-        first = sys.path.index(resources)
-        sys.path[first + 1:] = [p for p in sys.path[first + 1:] if p != resources]
+    if not resources or not sys.path or sys.path[0] != resources:
+        return
+    fresh = sys.path[0]
+    if fresh is _KEPT_PATHS.get(resources) or sys.getrefcount(fresh) != _FRESH_INSERT_REFS:
+        return
+    ctypes.pythonapi.Py_DecRef(ctypes.py_object(fresh))
+    if resources in sys.path[1:]:
+        del sys.path[0]  # an earlier instance's entry stays; ``fresh`` dies with this frame
+    else:
+        _KEPT_PATHS[resources] = fresh
 
 
 #: The methods of the slave that pythonfmu 0.7's C++ calls on the instance.
@@ -78,7 +98,7 @@ class JointSlave(Fmi2Slave):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
-        _drop_repeated_path(self.resources)
+        _adopt_path_entry(self.resources)
         self._values: dict[str, float | int] = dict(defaults())
         self._time = 0.0
         self._state = np.array([self._values["initial_angle"], self._values["initial_velocity"]], dtype=float)
