@@ -3,8 +3,11 @@
 The sweep is a free-vibration study with fixed-step RK4 (10,000 steps per case, so the
 batched native path runs the compiled kernels), each case written to its own Parquet file
 as in a real run. Timed: ``runner.execute.execute`` with executor dask on an already started
-LocalCluster whose workers have imported the code and loaded the kernels (cluster start and
-warm-up are printed apart). Rounds alternate 1 and 2 workers; the best of each is kept. The
+LocalCluster (the runner's own, ``runner.execute.start_local_cluster``) whose workers have
+imported the code and loaded the kernels (cluster start and warm-up are printed apart). Rounds
+alternate 1 and 2 workers. The machine's speed drifts by 10 % and more within a minute (other
+tenants of the host), so the figure is the median over rounds of each round's ratio (its two
+runs are seconds apart), with the range of those ratios and the ratio of the best times beside it. The
 workers' CPU time over the wall time says how many cores they actually got (on a shared
 machine, 2 workers may not get 2 cores).
 
@@ -15,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import shutil
+import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -49,13 +53,12 @@ def warm_worker() -> int:
 def run_once(workers: int, tasks, root: Path) -> tuple[float, float, int, float]:
     """One timed execute() of ``tasks`` (built for results folder ``root``) on a fresh LocalCluster:
     wall time, cluster start time, cases ok, CPU seconds the workers got meanwhile."""
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
 
-    from runner.execute import RunOptions, execute
+    from runner.execute import RunOptions, execute, start_local_cluster
     from runner.store import StudyStore
 
-    t_start, cluster = timed(lambda: LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                                  dashboard_address=None))
+    t_start, cluster = timed(lambda: start_local_cluster(workers))
     try:
         with Client(cluster) as client:
             threads = set(client.run(warm_worker).values())
@@ -76,7 +79,7 @@ def run_once(workers: int, tasks, root: Path) -> tuple[float, float, int, float]
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=2000)
-    parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--rounds", type=int, default=5)
     args = parser.parse_args()
     from runner.run import build_tasks
     from runner.study.load import load_study
@@ -89,7 +92,7 @@ def main() -> None:
         study = load_study(path)
         tasks, _, _ = build_tasks(study, root / "results", None)
         print(f"problem: {len(tasks)} free-vibration cases, RK4 10,000 steps each, one Parquet file per case")
-        best = {1: float("inf"), 2: float("inf")}
+        walls: dict[int, list[float]] = {1: [], 2: []}
         cpu_per_case = {1: [], 2: []}
         for r in range(args.rounds):
             for workers in (1, 2):
@@ -99,14 +102,17 @@ def main() -> None:
                 wall, t_cluster, ok, cpu = run_once(workers, tasks_w, out)
                 shutil.rmtree(out, ignore_errors=True)
                 assert ok == len(tasks), f"{len(tasks) - ok} cases failed"
-                best[workers] = min(best[workers], wall)
+                walls[workers].append(wall)
                 cpu_per_case[workers].append(cpu / len(tasks))
                 print(f"  round {r + 1}, {workers} worker(s): execute {wall:7.2f} s "
                       f"({len(tasks) / wall:6.0f} cases/s); workers busy {cpu / wall:.2f} cores on average; "
                       f"cluster start {t_cluster:.2f} s; "
                       f"total with start and warm-up {time.perf_counter() - start:.2f} s")
-        print(f"dask LocalCluster, {len(tasks)} cases: 1 worker {best[1]:.2f} s, 2 workers {best[2]:.2f} s, "
-              f"speed-up {best[1] / best[2]:.2f} x (target >= 1.8 x)")
+        best = {w: min(v) for w, v in walls.items()}
+        paired = [one / two for one, two in zip(walls[1], walls[2])]  # each round's 1- and 2-worker runs
+        print(f"dask LocalCluster, {len(tasks)} cases, {args.rounds} rounds: speed-up of 2 workers over 1, "
+              f"median of the rounds {statistics.median(paired):.2f} x (range {min(paired):.2f}-{max(paired):.2f}); "
+              f"best times {best[1]:.2f} s and {best[2]:.2f} s, {best[1] / best[2]:.2f} x (target >= 1.8 x)")
         print("worker CPU time per case: " + ", ".join(
             f"{w} worker(s) {1e3 * min(v):.2f} ms" for w, v in cpu_per_case.items())
               + " (equal figures: the work divides over workers; a speed-up short of the worker count then "

@@ -76,7 +76,23 @@ def run_task(task: CaseTask) -> dict[str, Any]:
     return run_chunk([task])[0]
 
 
+BATCH = 32  # cases a batchable kind advances together: past ~100 a batch's series outgrow the caches
+
+
 def run_chunk(tasks: list[CaseTask]) -> list[dict[str, Any]]:
+    """Run a chunk of one study's cases, batch by batch, each batch's files written before the next.
+
+    The chunk is the unit of scheduling (large, so the scheduler handles few tasks); the batch
+    is the unit of computing (small, so a worker's memory and cache footprint stay bounded):
+    measured per case, batches of 250 cost ~20 % more than batches of 8-64.
+    """
+    records: list[dict[str, Any]] = []
+    for start in range(0, len(tasks), BATCH):
+        records.extend(_run_batch(tasks[start:start + BATCH]))
+    return records
+
+
+def _run_batch(tasks: list[CaseTask]) -> list[dict[str, Any]]:
     """Run cases of one study together (a batchable kind advances them as one batch).
 
     Each case still gets its own file and record; a failure is attributed to its case.
@@ -96,7 +112,7 @@ def run_chunk(tasks: list[CaseTask]) -> list[dict[str, Any]]:
             results = kind.run_batch(cases, tasks[0].backend) if len(cases) > 1 else [_run_one(kind, cases[0], tasks[0])]
     except Exception as exc:
         if len(tasks) > 1:  # attribute the failure: run each case on its own
-            return [run_chunk([t])[0] for t in tasks]
+            return [_run_batch([t])[0] for t in tasks]
         results = [exc]
     per_case = (time.perf_counter() - start) / len(tasks)
     return [_finish(task, result, per_case) for task, result in zip(tasks, results)]
@@ -176,21 +192,33 @@ def _pool(workers: int) -> ProcessPoolExecutor:
     import multiprocessing as mp
 
     ctx = mp.get_context("forkserver")  # no fork of a threaded parent; imports paid once per server
-    ctx.set_forkserver_preload(["runner.execute", "runner.kinds", "numpy", "scipy.integrate"])
+    ctx.set_forkserver_preload(["runner.execute", "runner.kinds._preload"])
     return ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
 
 
-MAX_CHUNK = 256  # cases per batch: bounds a worker's memory (each case keeps its full series)
-CHUNKS_PER_WORKER = 16  # many chunks per worker: an idle worker at the end costs at most 1/16 of its share
+MAX_CHUNK = 256  # cases per chunk: bounds the work lost when a worker dies and the wait for progress
+GUIDED_SHARE = 4  # a chunk takes 1/(GUIDED_SHARE x workers) of the cases still to hand out
+TAIL_CHUNKS = 64  # the smallest chunk: 1/TAIL_CHUNKS of a worker's share
 
 
 def chunked(tasks: list[CaseTask], workers: int, batchable: bool) -> list[list[CaseTask]]:
-    """Split tasks into chunks: one case each, or for batchable kinds about four chunks per worker
-    (large batches for speed, several per worker for balance, progress and resumability)."""
+    """Split tasks into chunks: one case each, or for batchable kinds guided chunks.
+
+    Guided self-scheduling: each chunk is a fixed share of what remains, so the first chunks
+    are large (big batches, few tasks for the scheduler) and the last ones small, so that
+    the workers finish together (the idle tail is at most one small chunk) while progress
+    and resumability keep a fine grain at the end. Both executors take chunks in order.
+    """
     if not batchable or len(tasks) <= 1:
         return [[t] for t in tasks]
-    size = min(MAX_CHUNK, max(1, -(-len(tasks) // (CHUNKS_PER_WORKER * max(1, workers)))))
-    return [tasks[i:i + size] for i in range(0, len(tasks), size)]
+    share = GUIDED_SHARE * max(1, workers)
+    smallest = max(1, len(tasks) // (TAIL_CHUNKS * max(1, workers)))
+    chunks, start = [], 0
+    while start < len(tasks):
+        size = min(MAX_CHUNK, max(smallest, -(-(len(tasks) - start) // share)))
+        chunks.append(tasks[start:start + size])
+        start += size
+    return chunks
 
 
 def _local(chunks: list[list[CaseTask]], workers: int) -> Iterator[dict[str, Any]]:
@@ -228,16 +256,40 @@ def _local(chunks: list[list[CaseTask]], workers: int) -> Iterator[dict[str, Any
                 yield _failed(task, "worker process died while running this case (crash in native code or abort)")
 
 
+#: Dask settings for the LocalCluster the runner starts (a user's --scheduler keeps its own). Its
+#: dashboard is off, so the workers' statistical profiler (a stack sample every 10 ms) and the
+#: system monitors (every 500 ms) feed nothing; the event-loop tick (a blocked-loop diagnostic,
+#: every 20 ms in each server), the nannies' memory checks (100 ms) and work stealing (queued root
+#: tasks go to whichever worker is free anyway) are slowed or off. With as many workers as cores
+#: the parent process and the workers' helper threads take their CPU from the workers: idle, these
+#: settings cut it from ~3 % of a core in the parent and ~2 % per worker to under 1 % each
+#: (benchmarks/bench_dask.py and BENCHMARKS.md for the effect on a sweep).
+QUIET_LOCAL_CLUSTER = {"distributed.worker.profile.enabled": False,
+                       "distributed.admin.system-monitor.interval": "2s",
+                       "distributed.admin.tick.interval": "1s",
+                       "distributed.worker.memory.monitor-interval": "1s",
+                       "distributed.scheduler.work-stealing": False}
+
+
+def start_local_cluster(workers: int):
+    """A Dask LocalCluster of ``workers`` single-threaded worker processes, configured quietly."""
+    import dask
+    from dask.distributed import LocalCluster
+
+    with dask.config.set(QUIET_LOCAL_CLUSTER):  # read when the servers start; nannies pass it on
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+
+
 def _dask(chunks: list[list[CaseTask]], workers: int, scheduler: str | None) -> Iterator[dict[str, Any]]:
     try:
-        from dask.distributed import Client, LocalCluster, as_completed
+        from dask.distributed import Client, as_completed
     except ImportError:
         raise RuntimeError("the dask executor needs the [dask] extra: pip install 'compliant-joint[dask]'") from None
     cluster = None
     if scheduler:
         client = Client(scheduler)
     else:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        cluster = start_local_cluster(workers)
         client = Client(cluster)
     try:
         futures = client.map(run_chunk, chunks, pure=False)

@@ -108,3 +108,45 @@ def test_local_and_dask_executors_give_identical_manifests(write_study, tmp_path
     assert main(["run", str(path), "--out", str(tmp_path / "dask"), "-q", "--workers", "2", "--executor", "dask"]) == 0
     a, b = manifest(tmp_path / "local" / "faults"), manifest(tmp_path / "dask" / "faults")
     pd.testing.assert_frame_equal(a.drop(columns=list(TIMING)), b.drop(columns=list(TIMING)))
+
+
+BATCHED_SWEEPS = """\
+name: batched
+kind: frequency_sweep
+model: {inertia: 1.0, damping: 0.1, torque: {law: polynomial, a: 1.0, y: 0.5}}
+forcing: {amplitude: 0.15}
+frequencies: {start: 0.9, stop: 1.5, num: 3}
+integration: {steps_per_period: 24, settle_periods: 40, initial_settle_periods: 60, settle_tol: 0.001,
+              measure_periods: 2}
+sweep:
+  parameters:
+    model.damping: [0.05, 0.4, 0.1, 0.2, 0.3, 0.15]
+"""
+
+
+def test_a_batched_case_is_the_same_in_any_chunk(write_study, tmp_path):
+    # 1 worker batches all six sweeps together, 2 workers split them into other chunks: with adaptive
+    # settling every lane stops at its own criterion, so the case files agree bit for bit
+    path = write_study(BATCHED_SWEEPS)
+    for workers in ("1", "2"):
+        assert main(["run", str(path), "--out", str(tmp_path / workers), "-q", "--workers", workers]) == 0
+    from runner.execute import chunked
+
+    assert len(chunked(list(range(6)), 1, True)) < len(chunked(list(range(6)), 2, True))
+    for i in range(6):
+        name = f"batched/cases/case-{i:04d}.parquet"
+        pd.testing.assert_frame_equal(pd.read_parquet(tmp_path / "1" / name), pd.read_parquet(tmp_path / "2" / name))
+    a, b = manifest(tmp_path / "1" / "batched"), manifest(tmp_path / "2" / "batched")
+    pd.testing.assert_frame_equal(a.drop(columns=list(TIMING)), b.drop(columns=list(TIMING)))
+
+
+@pytest.mark.parametrize("cases, workers", [(2000, 2), (2000, 1), (100, 2), (7, 2), (20000, 8)])
+def test_guided_chunks_cover_the_cases_in_order_and_shrink_towards_the_end(cases, workers):
+    from runner.execute import MAX_CHUNK, chunked
+
+    chunks = chunked(list(range(cases)), workers, True)
+    assert [t for c in chunks for t in c] == list(range(cases))
+    sizes = [len(c) for c in chunks]
+    assert max(sizes) <= MAX_CHUNK and all(a >= b for a, b in zip(sizes, sizes[1:]))
+    assert sizes[-2] <= max(1, cases // (64 * workers)) if len(sizes) > 1 else True
+    assert chunked(list(range(cases)), workers, False) == [[t] for t in range(cases)]

@@ -105,6 +105,26 @@ def test_several_sweeps_advance_as_one_batch():
         np.testing.assert_allclose(both.down.amplitude[:, j], one.down.amplitude, rtol=1e-12)
 
 
+@pytest.mark.parametrize("shoot", [False, True])
+def test_adaptive_settling_gives_each_case_of_a_batch_what_it_gets_alone(shoot):
+    # dampings 0.05 .. 0.4 settle after very different numbers of periods; a lane that has settled is
+    # frozen while the others go on, so its sweep is bit-for-bit the one it gets alone (any batch, any
+    # number of workers, resumed or not)
+    omegas = np.array([1.0, 1.3, 1.6, 1.9])
+    dampings = np.array([0.05, 0.4, 0.15])
+    joint = replace(LINEAR, torque=PolynomialTorque(2.0, 0.8))
+    kw = dict(settle_periods=90, measure_periods=2, steps_per_period=32, settle_tol=1e-4, check_every=3,
+              shoot=shoot)
+    both = frequency_sweep(replace(joint, damping=dampings), omegas, **kw)
+    assert len(set(both.settle_periods[1:, 0].sum(axis=0))) == 3  # the lanes did need different periods
+    for j, b in enumerate(dampings):
+        one = frequency_sweep(replace(joint, damping=float(b)), omegas, **kw)
+        for d in ("up", "down"):
+            np.testing.assert_array_equal(getattr(both, d).amplitude[:, j], getattr(one, d).amplitude)
+            np.testing.assert_array_equal(getattr(both, d).residual[:, j], getattr(one, d).residual)
+        np.testing.assert_array_equal(both.settle_periods[..., j], one.settle_periods)
+
+
 def test_shooting_finds_the_analytic_orbit_and_its_floquet_multiplier():
     from runner.analysis.steady_state import shoot_orbit
 

@@ -281,7 +281,9 @@ class FrequencySweep:
     omega: np.ndarray
     up: SweepDirection
     down: SweepDirection
-    settle_periods: np.ndarray  # (n_omega,) periods integrated before measuring, per step of the sweep (up order)
+    # (n_omega, 2, *batch): periods each lane integrated before measuring, per step of the sweep; [:, 0] is
+    # the up sweep at omega[i], [:, 1] the down sweep at omega[n - 1 - i] (both directions step together)
+    settle_periods: np.ndarray
 
 
 def scaled_strobe(points: np.ndarray, omega: np.ndarray) -> np.ndarray:
@@ -317,7 +319,8 @@ def frequency_sweep(joint: PendulumJoint, omegas: np.ndarray, settle_periods: in
     At each frequency: settle, then measure ``measure_periods``. Settling is either a fixed
     ``settle_periods`` or, with ``settle_tol``, adaptive: chunks of ``check_every`` periods
     until the extrapolated distance to the orbit (``settle_residual``, relative to the
-    amplitude) is below ``settle_tol`` in every lane, at most ``settle_periods``. Light
+    amplitude) is below ``settle_tol``, at most ``settle_periods``; each lane stops at its own
+    criterion (see ``_settle``), so a case's sweep does not depend on its batch. Light
     damping makes the fixed rule either slow or unconverged near resonance; the adaptive
     one spends the periods where the transient needs them; ``shoot`` (RK4, adaptive only)
     finishes transients by Newton shooting where that is safe (see ``_settle``). With
@@ -340,7 +343,7 @@ def frequency_sweep(joint: PendulumJoint, omegas: np.ndarray, settle_periods: in
     amp = np.empty((n,) + full)
     amp1, ph, resid, mism = (np.empty_like(amp) for _ in range(4))
     finals = np.empty((n, 2) + full)
-    used = np.zeros(n, dtype=int)
+    used = np.zeros((n,) + full, dtype=int)
     scale = np.full(full, np.nan)
     phase0 = float(np.asarray(joint.forcing.phase).flat[0])
     previous = None
@@ -424,8 +427,12 @@ def shoot_orbit(joint: PendulumJoint, state: np.ndarray, omega: np.ndarray, step
 
 def _settle(case: PendulumJoint, state: np.ndarray, omega: np.ndarray, cap: int, steps_per_period: int,
             method: Method, rtol: float, atol: float, settle_tol: float | None, check_every: int,
-            scale: np.ndarray, shoot: bool = False) -> tuple[np.ndarray, int, np.ndarray]:
+            scale: np.ndarray, shoot: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Integrate up to ``cap`` periods (fixed, or until settle_residual < settle_tol); returns state, periods, residual.
+
+    Per lane: a lane that meets its criterion is frozen (its state, periods and residual are
+    kept) while the others go on, so each lane ends where it would have ended alone. Its
+    result is then the same in any batch: with any number of workers, in any chunk, on resume.
 
     With ``shoot``, a Newton shooting step (``shoot_orbit``) tries to finish each lane's
     transient, on the carried state first and after each chunk: accepted only where it
@@ -434,26 +441,29 @@ def _settle(case: PendulumJoint, state: np.ndarray, omega: np.ndarray, cap: int,
     the orbit the state is already next to; a jump to another branch is made by integration.
     """
     chunk = cap if settle_tol is None else max(3, int(check_every))
-    done, resid = 0, np.full(state.shape[1:], np.inf)
+    lanes = state.shape[1:]
+    done, total, resid = np.zeros(lanes, dtype=int), 0, np.full(lanes, np.inf)
     shooting = shoot and settle_tol is not None and method == "rk4"
     closed = np.zeros(state.shape[1:], dtype=bool)  # lanes whose orbit Newton has closed (shooting only)
     if shooting and np.all(np.isfinite(scale)):  # after the first frequency: the carried state may be close already
         state, closed = _shoot_step(case, state, omega, steps_per_period, scale, closed)
 
-    def settled() -> bool:
+    def settled() -> np.ndarray:
         # with shooting only a closed orbit counts: just past a fold the flow lingers by the ghost of the lost
         # orbit, where the stroboscopic steps shrink for a while and the plain estimate would stop too early
-        return bool(np.all(closed)) if shooting else settle_tol is not None and bool(np.all(resid <= settle_tol))
+        if shooting:
+            return closed
+        return resid <= settle_tol if settle_tol is not None else np.zeros(lanes, dtype=bool)
 
-    while done < cap and not settled():
-        k = min(chunk, cap - done)
+    while total < cap and np.any(active := ~settled()):
+        k = min(chunk, cap - total)
         run = integrate_periods(case, state, k, steps_per_period, sample_every=steps_per_period, method=method,
                                 rtol=rtol, atol=atol)
-        state, done = run.y[-1], done + k
+        state, total, done = np.where(active, run.y[-1], state), total + k, done + k * active
         size = np.where(np.isfinite(scale), scale, np.linalg.norm(scaled_strobe(run.y[-1:], omega)[0], axis=0))
         size = np.maximum(size, 1e-300)
         if run.y.shape[0] >= 3:
-            resid = settle_residual(run.y, omega, size)
+            resid = np.where(active, settle_residual(run.y, omega, size), resid)
         if shooting:
             closed |= ~np.all(np.isfinite(state), axis=0)  # escaped lanes stay NaN; nothing to settle
             state, closed = _shoot_step(case, state, omega, steps_per_period, size, closed)

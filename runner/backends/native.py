@@ -47,7 +47,15 @@ class NativeBackend:
 
     def simulate(self, system: System, initial: np.ndarray, grid: TimeGrid,
                  options: SolverOptions) -> Trajectory:
+        """One case. Fixed-step RK4 that the compiled kernels cover runs as a batch of one, so a case
+        takes the same path alone as in any batch (the same numbers whatever the chunking) and a
+        long run costs milliseconds, not the numpy loop's ~0.1 ms per step."""
         t = grid.points()
+        if options.method == "rk4" and use_compiled([system], int(np.ceil((t[-1] - t[0]) / options.rk4_step(grid)))):
+            result = simulate_batch([system], [initial], grid, options, compiled=True)[0]
+            if isinstance(result, Exception):
+                raise result
+            return result
         return trajectory_from_states(system, t, integrate_states(system, initial, t, options))
 
 

@@ -166,7 +166,8 @@ def sweep_scalars(sweep: FrequencySweep, lane: int, rtol: float) -> dict:
     resid = np.concatenate([col(sweep.up.residual), col(sweep.down.residual)])
     out["settle_residual_max"] = float(np.max(resid[np.isfinite(resid)])) if np.isfinite(resid).any() else float("nan")
     out["unsettled_points"] = int(np.sum(~np.isfinite(resid)))
-    out["settle_periods_total"] = int(np.sum(sweep.settle_periods))
+    periods = sweep.settle_periods.reshape(sweep.settle_periods.shape[:2] + (-1,))[:, :, lane]
+    out["settle_periods_total"] = int(np.sum(np.max(periods, axis=1)))  # up and down step together
     return out
 
 
