@@ -5,20 +5,24 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Iterable
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
 MAX_LINES = 12  # more overlaid cases than this are unreadable: the first ones are drawn
+
+
+def pyplot():
+    """matplotlib.pyplot on the Agg backend (no screen needed), imported on first use: it costs
+    ~0.5 s, which commands that draw nothing (validate, schema, diff) should not pay."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
 
 
 def save_figure(fig, path: Path) -> Path:
     """Write a figure at the resolution every report uses and free it (figures pile up in sweeps)."""
-    import matplotlib.pyplot as plt
-
     fig.savefig(path, dpi=110)
-    plt.close(fig)
+    pyplot().close(fig)
     return path
 
 
@@ -36,7 +40,7 @@ def time_and_phase(stored, path: Path, title: str, x: str = "theta", v: str = "o
     cases = list(stored.ok_cases())[:MAX_LINES]
     same_grid = len(cases) > 1 and all(len(f) == len(cases[0][1]) for _, f, _ in cases)
     panels = 3 if difference and same_grid else 2
-    fig, axes = plt.subplots(1, panels, figsize=(5.5 * panels, 4.2), constrained_layout=True)
+    fig, axes = pyplot().subplots(1, panels, figsize=(5.5 * panels, 4.2), constrained_layout=True)
     ax_t, ax_p = axes[0], axes[1]
     units: dict[str, str] = {}
     for n, (row, frame, units) in enumerate(cases):

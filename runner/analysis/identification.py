@@ -22,7 +22,6 @@ from pathlib import Path
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import least_squares
-from scipy.stats import t as student_t
 
 from fmu_src.model import Gravity, PendulumJoint, PolynomialTorque
 
@@ -138,6 +137,8 @@ def identify_damping(time: np.ndarray, theta: np.ndarray, inertia: float, a: flo
     cov = s2 * np.linalg.inv(jac.T @ jac)
     est = opt.x * scale
     se = np.sqrt(np.diag(cov))
+    from scipy.stats import t as student_t  # ~0.3 s to import: only when a fit runs
+
     half = student_t.ppf(0.975, dof) * se
     sim = opt.fun + meas
     return IdentificationResult(names, est, se, est - half, est + half, nrmse_fit_percent(meas, sim),

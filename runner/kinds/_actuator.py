@@ -7,16 +7,11 @@ model-core system of Chapter 6.
 
 from __future__ import annotations
 
+from fmu_src.model import Harmonic, ParallelElastic, SeaErrorEquation, SeriesElastic
 
-import matplotlib
-
-matplotlib.use("Agg")
-
-from fmu_src.model import Harmonic, ParallelElastic, SeaErrorEquation, SeriesElastic  # noqa: E402
-
-from ..study.quantities import Q  # noqa: E402
-from ..study.schema import GravitySpec, Strict, TorqueSpec  # noqa: E402
-from ._build import gravity, torque_law  # noqa: E402
+from ..study.quantities import Q
+from ..study.schema import GravitySpec, Strict, TorqueSpec
+from ._build import gravity, torque_law
 
 
 class ActuatorSpec(Strict):

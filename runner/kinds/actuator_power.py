@@ -26,7 +26,7 @@ from pydantic import Field
 
 from ..analysis.power import PowerResult, SineMotion, pea_power, sea_power
 from ..backends import Trajectory
-from ..plots import MAX_LINES, axis_label, save_figure
+from ..plots import MAX_LINES, axis_label, pyplot, save_figure
 from ..study.quantities import Q
 from ..study.schema import Strict, StudyBase
 from . import CaseResult, Kind, register_kind
@@ -108,7 +108,7 @@ class ActuatorPower(Kind):
 
     def _plot_sea_motion(self, stored, cases) -> Path:
         """Fig. 6.8: pendulum and SEA motor angle, and the motor-position error."""
-        import matplotlib.pyplot as plt
+        plt = pyplot()
 
         fig, (ax_a, ax_e) = plt.subplots(2, 1, figsize=(10, 7), sharex=True, constrained_layout=True)
         for n, (row, frame, units) in enumerate(cases):
@@ -132,7 +132,7 @@ class ActuatorPower(Kind):
 
     def _plot_power(self, stored, cases) -> Path:
         """Figs. 6.9/6.10: power time series of both configurations and their peak |P| per case."""
-        import matplotlib.pyplot as plt
+        plt = pyplot()
 
         fig, (ax_p, ax_s, ax_b) = plt.subplots(1, 3, figsize=(17, 4.8), constrained_layout=True)
         labels, peaks = [], []

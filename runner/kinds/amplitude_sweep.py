@@ -134,7 +134,8 @@ class AmplitudeSweep(Kind):
                           {"first_amplitude_not_period1_up": "N*m", "first_amplitude_not_period1_down": "N*m"})
 
     def plot(self, study_dir: Path, stored) -> list[Path]:
-        from ..plots import plt, save_figure
+        from ..plots import pyplot, save_figure
+        plt = pyplot()
 
         title = stored.meta.get("title") or stored.meta.get("study", "")
         paths = []

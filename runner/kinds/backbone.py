@@ -27,7 +27,7 @@ from fmu_src.model import PolynomialTorque
 from ..analysis import hbm, mhbm
 from ..analysis.lyapunov import tangent_stiffness
 from ..backends import Trajectory
-from ..plots import axis_label, plt, save_figure
+from ..plots import axis_label, pyplot, save_figure
 from ..study.quantities import Q
 from ..study.schema import JointSpec, Strict, StudyBase
 from . import CaseResult, Kind, register_kind
@@ -113,7 +113,7 @@ class Backbone(Kind):
         cases = list(stored.ok_cases())
         if not cases:
             return []
-        fig, axes = plt.subplots(len(cases), 2, figsize=(11, 4.0 * len(cases)), squeeze=False,
+        fig, axes = pyplot().subplots(len(cases), 2, figsize=(11, 4.0 * len(cases)), squeeze=False,
                                  constrained_layout=True)
         for (row, frame, units), (ax_w, ax_e) in zip(cases, axes):
             label = stored.label(row)

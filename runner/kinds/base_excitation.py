@@ -21,7 +21,7 @@ from fmu_src.model import BaseExcitation as BaseExcitationSystem
 from fmu_src.model import BaseMotion
 
 from ..backends import get_backend
-from ..plots import MAX_LINES, axis_label, save_figure
+from ..plots import MAX_LINES, axis_label, pyplot, save_figure
 from ..study.quantities import Q
 from ..study.schema import JointSpec, SimulationSpec, StateSpec, Strict, StudyBase
 from . import CaseResult, Kind, register_kind
@@ -78,7 +78,7 @@ class BaseExcitationKind(Kind):
         return CaseResult(traj, scalars, units)
 
     def plot(self, study_dir: Path, stored) -> list[Path]:
-        import matplotlib.pyplot as plt
+        plt = pyplot()
 
         cases = list(stored.ok_cases())[:MAX_LINES]
         fig, (ax_a, ax_r) = plt.subplots(2, 1, figsize=(10, 7), sharex=True, constrained_layout=True)

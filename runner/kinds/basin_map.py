@@ -85,7 +85,9 @@ class BasinMap(Kind):
     def plot(self, study_dir: Path, stored) -> list[Path]:
         from matplotlib.colors import ListedColormap
 
-        from ..plots import plt, save_figure
+        from ..plots import pyplot, save_figure
+
+        plt = pyplot()
 
         title = stored.meta.get("title") or stored.meta.get("study", "")
         paths = []

@@ -21,7 +21,7 @@ from pydantic import Field, ValidationInfo, field_validator
 from ..analysis.identification import identify_damping, read_series
 from ..backends import Trajectory
 from ..paths import ROOT
-from ..plots import axis_label, save_figure
+from ..plots import axis_label, pyplot, save_figure
 from ..study.quantities import Q
 from ..study.schema import GravitySpec, PolynomialTorqueSpec, Strict, StudyBase
 from . import CaseResult, Kind, register_kind
@@ -107,7 +107,7 @@ class DampingIdentification(Kind):
         return _sha256(data_path(case.data))
 
     def plot(self, study_dir: Path, stored) -> list[Path]:
-        import matplotlib.pyplot as plt
+        plt = pyplot()
 
         paths = []
         for row, frame, units in stored.ok_cases():

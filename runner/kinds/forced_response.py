@@ -188,7 +188,8 @@ class ForcedResponse(Kind):
 
 def forced_case_figure(frame, units: dict[str, str], path: Path, title: str) -> Path:
     """Time series, phase portrait and stroboscopic section of one stored case (transient in grey)."""
-    from ..plots import axis_label, plt, save_figure
+    from ..plots import axis_label, pyplot, save_figure
+    plt = pyplot()
 
     steady = frame["steady"].to_numpy(bool)
     strobe = frame["strobe"].to_numpy(bool)

@@ -335,7 +335,8 @@ def broken(x: np.ndarray, y: np.ndarray, rel: float = 0.08) -> tuple[np.ndarray,
 
 def response_figure(stored, cases, path: Path, title: str) -> Path:
     """Amplitude and phase against frequency: sweeps as markers, harmonic balance as lines."""
-    from ..plots import MAX_LINES, plt, save_figure
+    from ..plots import MAX_LINES, pyplot, save_figure
+    plt = pyplot()
 
     fig, (ax_a, ax_p) = plt.subplots(1, 2, figsize=(13, 4.8), constrained_layout=True)
     for n, (row, frame, _units) in enumerate(cases[:MAX_LINES]):

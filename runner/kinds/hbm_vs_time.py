@@ -33,7 +33,7 @@ from ..analysis import hbm, mhbm
 from ..analysis.steady_state import Trajectory as PhaseTrajectory
 from ..analysis.steady_state import half_peak_to_peak, integrate_periods, measure_trajectory, settle_index
 from ..backends import DivergenceError, Trajectory
-from ..plots import axis_label, plt, save_figure
+from ..plots import axis_label, pyplot, save_figure
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
 from . import CaseResult, Kind, register_kind
 from ._build import pendulum
@@ -211,7 +211,7 @@ class HbmVsTime(Kind):
         cases = list(stored.ok_cases())[:8]
         if not cases:
             return []
-        fig, axes = plt.subplots(len(cases), 3, figsize=(16, 3.8 * len(cases)), squeeze=False,
+        fig, axes = pyplot().subplots(len(cases), 3, figsize=(16, 3.8 * len(cases)), squeeze=False,
                                  constrained_layout=True)
         for (row, frame, units), (ax_all, ax_zoom, ax_err) in zip(cases, axes):
             t = frame["time"].to_numpy()

@@ -32,7 +32,7 @@ from ..analysis import hbm
 from ..analysis.power import invert_torque
 from ..analysis.steady_state import frequency_sweep
 from ..backends import Trajectory, get_backend
-from ..plots import MAX_LINES, axis_label, time_and_phase, save_figure
+from ..plots import MAX_LINES, axis_label, pyplot, save_figure, time_and_phase
 from ..study.quantities import Q
 from ..study.schema import SimulationSpec, Strict, StudyBase
 from . import CaseResult, Kind, register_kind
@@ -245,7 +245,7 @@ class SeaDynamics(Kind):
         return [time_and_phase(stored, stored.store.plot_path("sea_error.png"), title, x="error", v="error_rate")]
 
     def _plot_response(self, stored, cases) -> Path:
-        import matplotlib.pyplot as plt
+        plt = pyplot()
 
         fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
         for n, (row, frame, units) in enumerate(cases):

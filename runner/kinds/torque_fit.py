@@ -23,7 +23,7 @@ from fmu_src.model import CableGeometry, PolynomialTorque
 
 from ..analysis.torque_fit import fit_basis, fit_cubic
 from ..backends import Trajectory
-from ..plots import MAX_LINES, axis_label, save_figure
+from ..plots import MAX_LINES, axis_label, pyplot, save_figure
 from ..study.quantities import Q
 from ..study.schema import CableTorqueSpec, Strict, StudyBase
 from . import CaseResult, Kind, register_kind
@@ -105,7 +105,7 @@ class TorqueFit(Kind):
         return CaseResult(Trajectory(None, cols, units), scalars, scalar_units)
 
     def plot(self, study_dir: Path, stored) -> list[Path]:
-        import matplotlib.pyplot as plt
+        plt = pyplot()
 
         cases = list(stored.ok_cases())[:MAX_LINES]
         fig, (ax_t, ax_r, ax_k) = plt.subplots(1, 3, figsize=(16, 4.6), constrained_layout=True)

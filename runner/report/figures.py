@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..compare.evaluate import ClaimResult
-from ..plots import MAX_LINES, axis_label, plt
+from ..plots import MAX_LINES, axis_label, pyplot
 
 
 def series_overlay(result: ClaimResult, path: Path) -> Path | None:
@@ -21,7 +21,7 @@ def series_overlay(result: ClaimResult, path: Path) -> Path | None:
     if not result.traces:  # nothing was read: no reference on a result grid to draw
         return None
     claim = result.claim
-    fig, (ax, ax_d) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True, height_ratios=(2, 1), constrained_layout=True)
+    fig, (ax, ax_d) = pyplot().subplots(2, 1, figsize=(8, 6.5), sharex=True, height_ratios=(2, 1), constrained_layout=True)
     first = result.traces[0]
     ax.plot(first.x_ref, first.y_ref, "k-", lw=1.2, label=f"reference ({claim.file})")
     for n, trace in enumerate(traces):
@@ -48,7 +48,7 @@ def series_overlay(result: ClaimResult, path: Path) -> Path | None:
         a.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=100)
-    plt.close(fig)
+    pyplot().close(fig)
     return path
 
 
@@ -69,7 +69,7 @@ def scalar_overview(results: list[ClaimResult], path: Path) -> Path | None:
             rows.append((label, case.actual / case.expected - 1, case.allowed / abs(case.expected), str(case.verdict)))
     if not rows:
         return None
-    fig, ax = plt.subplots(figsize=(8, 0.4 * len(rows) + 1.5), constrained_layout=True)
+    fig, ax = pyplot().subplots(figsize=(8, 0.4 * len(rows) + 1.5), constrained_layout=True)
     for i, (_, rel, allowed, verdict) in enumerate(rows):
         ax.barh(i, 2 * allowed, left=-allowed, color="0.85", height=0.6)
         ax.plot(rel, i, "o", color="tab:green" if verdict == "pass" else "tab:red")
@@ -80,5 +80,5 @@ def scalar_overview(results: list[ClaimResult], path: Path) -> Path | None:
     ax.set_title("scalar claims: computed value against the source's", fontsize=10)
     ax.grid(True, axis="x", alpha=0.3)
     fig.savefig(path, dpi=100)
-    plt.close(fig)
+    pyplot().close(fig)
     return path
