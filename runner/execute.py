@@ -188,12 +188,19 @@ def _failed(task: CaseTask, reason: str) -> dict[str, Any]:
             "wall_time_s": float("nan"), "scalars": {}, "scalar_units": {}}
 
 
-def _pool(workers: int) -> ProcessPoolExecutor:
+def forkserver_context():
+    """multiprocessing's forkserver, preloaded with the runner and every kind: workers of the local
+    pool and of the runner's Dask LocalCluster fork from it ready to run (no fork of a threaded
+    parent; imports paid once per process, not once per worker and study)."""
     import multiprocessing as mp
 
-    ctx = mp.get_context("forkserver")  # no fork of a threaded parent; imports paid once per server
+    ctx = mp.get_context("forkserver")
     ctx.set_forkserver_preload(["runner.execute", "runner.kinds._preload"])
-    return ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+    return ctx
+
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    return ProcessPoolExecutor(max_workers=workers, mp_context=forkserver_context())
 
 
 MAX_CHUNK = 256  # cases per chunk: bounds the work lost when a worker dies and the wait for progress
@@ -263,8 +270,12 @@ def _local(chunks: list[list[CaseTask]], workers: int) -> Iterator[dict[str, Any
 #: tasks go to whichever worker is free anyway) are slowed or off. With as many workers as cores
 #: the parent process and the workers' helper threads take their CPU from the workers: idle, these
 #: settings cut it from ~3 % of a core in the parent and ~2 % per worker to under 1 % each
-#: (benchmarks/bench_dask.py and BENCHMARKS.md for the effect on a sweep).
-QUIET_LOCAL_CLUSTER = {"distributed.worker.profile.enabled": False,
+#: (benchmarks/bench_dask.py and BENCHMARKS.md for the effect on a sweep). The workers fork from
+#: the runner's preloaded forkserver instead of spawning: they start in ~0.1 s, and a case costs
+#: ~6 % less CPU in them than in a spawned worker that imports the runner once it is running
+#: (measured, not explained: BENCHMARKS.md (b)).
+QUIET_LOCAL_CLUSTER = {"distributed.worker.multiprocessing-method": "forkserver",
+                       "distributed.worker.profile.enabled": False,
                        "distributed.admin.system-monitor.interval": "2s",
                        "distributed.admin.tick.interval": "1s",
                        "distributed.worker.memory.monitor-interval": "1s",
@@ -276,6 +287,7 @@ def start_local_cluster(workers: int):
     import dask
     from dask.distributed import LocalCluster
 
+    forkserver_context()  # the nannies start their workers from it (QUIET_LOCAL_CLUSTER's method)
     with dask.config.set(QUIET_LOCAL_CLUSTER):  # read when the servers start; nannies pass it on
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
 
