@@ -442,7 +442,7 @@ def _settle(case: PendulumJoint, state: np.ndarray, omega: np.ndarray, cap: int,
     """
     chunk = cap if settle_tol is None else max(3, int(check_every))
     lanes = state.shape[1:]
-    done, total, resid = np.zeros(lanes, dtype=int), 0, np.full(lanes, np.inf)
+    done, resid = np.zeros(lanes, dtype=int), np.full(lanes, np.inf)  # a frozen lane's done stops growing
     shooting = shoot and settle_tol is not None and method == "rk4"
     closed = np.zeros(state.shape[1:], dtype=bool)  # lanes whose orbit Newton has closed (shooting only)
     if shooting and np.all(np.isfinite(scale)):  # after the first frequency: the carried state may be close already
@@ -455,11 +455,11 @@ def _settle(case: PendulumJoint, state: np.ndarray, omega: np.ndarray, cap: int,
             return closed
         return resid <= settle_tol if settle_tol is not None else np.zeros(lanes, dtype=bool)
 
-    while total < cap and np.any(active := ~settled()):
-        k = min(chunk, cap - total)
+    while done.max() < cap and np.any(active := ~settled()):  # the lanes still active have done the most
+        k = min(chunk, cap - int(done.max()))
         run = integrate_periods(case, state, k, steps_per_period, sample_every=steps_per_period, method=method,
                                 rtol=rtol, atol=atol)
-        state, total, done = np.where(active, run.y[-1], state), total + k, done + k * active
+        state, done = np.where(active, run.y[-1], state), done + k * active
         size = np.where(np.isfinite(scale), scale, np.linalg.norm(scaled_strobe(run.y[-1:], omega)[0], axis=0))
         size = np.maximum(size, 1e-300)
         if run.y.shape[0] >= 3:

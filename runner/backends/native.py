@@ -51,7 +51,7 @@ class NativeBackend:
         takes the same path alone as in any batch (the same numbers whatever the chunking) and a
         long run costs milliseconds, not the numpy loop's ~0.1 ms per step."""
         t = grid.points()
-        if options.method == "rk4" and use_compiled([system], int(np.ceil((t[-1] - t[0]) / options.rk4_step(grid)))):
+        if options.method == "rk4" and use_compiled([system], rk4_steps(t, options.rk4_step(grid))):
             result = simulate_batch([system], [initial], grid, options, compiled=True)[0]
             if isinstance(result, Exception):
                 raise result
@@ -60,6 +60,11 @@ class NativeBackend:
 
 
 COMPILED_MIN_STEPS = 10_000  # below this the numpy path (~0.3 ms/step) beats loading numba and its kernels (~2 s)
+
+
+def rk4_steps(t: np.ndarray, step: float) -> int:
+    """Number of fixed RK4 steps over the grid ``t``: what ``use_compiled`` decides by."""
+    return int(np.ceil((t[-1] - t[0]) / step))
 
 
 def use_compiled(systems: list[System], n_steps: int) -> bool:
@@ -91,7 +96,7 @@ def simulate_batch(systems: list[System], initials: list[np.ndarray], grid: Time
     y0 = np.stack([np.asarray(y, dtype=float) for y in initials], axis=-1)
     step = options.rk4_step(grid)
     if compiled is None:
-        compiled = use_compiled(systems, int(np.ceil((t[-1] - t[0]) / step)))
+        compiled = use_compiled(systems, rk4_steps(t, step))
     with np.errstate(all="ignore"):  # diverging columns overflow; judged per case below
         if compiled:
             from fmu_src.model.compiled import rk4_grid_batch
