@@ -25,7 +25,7 @@ sys.path.insert(0, str(ROOT))
 
 from fmu_src.fmu.interface import defaults  # noqa: E402
 from runner.backends.fmu import OUTPUT_NAMES, load_fmu  # noqa: E402
-from runner.fmu_build import build_c_fmu, build_fmus, find_c_compiler  # noqa: E402
+from fmu_src.build import build_c_fmu, build_fmus, find_c_compiler  # noqa: E402
 
 H = 1e-3  # communication step [s]
 

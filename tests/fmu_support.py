@@ -38,7 +38,7 @@ def built_fmus(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     too, unless CJOINT_FMU_CACHE is set: tests write nothing into the home folder.
     """
     if not _BUILT:
-        from runner.fmu_build import build_fmus
+        from fmu_src.build import build_fmus
 
         os.environ.setdefault("CJOINT_FMU_CACHE", str(tmp_path_factory.mktemp("fmu-cache")))
 

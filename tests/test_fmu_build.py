@@ -76,7 +76,7 @@ def test_c_binary_exports_only_fmi2_functions(fmus, tmp_path):
 
 
 def test_pythonfmu_slave_module_is_unique_per_version_and_source(fmus):
-    from runner.fmu_build import package_version, slave_module_name, source_hash
+    from fmu_src.build import package_version, slave_module_name, source_hash
 
     name = slave_module_name()
     assert package_version().replace(".", "_") in name and source_hash()[:10] in name
@@ -88,7 +88,7 @@ def test_pythonfmu_slave_module_is_unique_per_version_and_source(fmus):
 
 
 def test_build_is_reproducible(fmus, tmp_path):
-    from runner.fmu_build import build_fmus
+    from fmu_src.build import build_fmus
 
     again = build_fmus(tmp_path)
     for kind in ("c", "py"):
@@ -96,7 +96,7 @@ def test_build_is_reproducible(fmus, tmp_path):
 
 
 def test_without_a_c_compiler_the_build_says_so_and_builds_the_pythonfmu_fmu(tmp_path, capsys):
-    from runner.fmu_build import build_fmus
+    from fmu_src.build import build_fmus
 
     built = build_fmus(tmp_path, c_compiler="no-such-compiler-cjoint")
     assert set(built) == {"py"} and built["py"].exists()

@@ -59,7 +59,7 @@ def cache_root() -> Path:
 
 def cache_dir() -> Path:
     """Where the default FMUs are built: a folder of the cache per version and source hash."""
-    from runner.fmu_build import package_version, source_hash
+    from fmu_src.build import package_version, source_hash
 
     return cache_root() / f"{package_version()}-{source_hash()[:12]}"
 
@@ -81,7 +81,7 @@ def _publish(final: Path, fill) -> None:
 
 def default_fmu(kind: str) -> Path:
     """Path of the built default FMU ``kind`` ("c" or "py"), building both if missing (race-safe)."""
-    from runner.fmu_build import build_fmus
+    from fmu_src.build import build_fmus
 
     final = cache_dir()
     if not (final / FMU_FILES[kind]).exists():

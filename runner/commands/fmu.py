@@ -29,7 +29,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def build_handler(args: argparse.Namespace) -> int:
-    from runner.fmu_build import FmuBuildError, build_fmus
+    from fmu_src.build import FmuBuildError, build_fmus
 
     try:
         built = build_fmus(args.out, c_compiler=args.cc)
