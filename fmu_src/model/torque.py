@@ -1,7 +1,7 @@
 """Joint torque laws tau(delta), delta = output angle minus input angle [rad].
 
 Two laws: the fitted polynomial of the thesis (Eq. 2.10) and the cable mechanism of
-Li and Bai (2019) as reconstructed in shared/docs/model.md section 2.2. Everything
+Li and Bai (2019) as reconstructed in docs/model.md section 2.2. Everything
 is SI: torque in N*m, lengths in m, k in N/m. All functions are vectorised over
 numpy arrays so that batched integrators can pass arrays of cases.
 """
