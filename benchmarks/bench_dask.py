@@ -2,8 +2,8 @@
 
 The sweep is a free-vibration study with fixed-step RK4 (10,000 steps per case, so the
 batched native path runs the compiled kernels), each case written to its own Parquet file
-as in a real run. Timed: ``runner.execute.execute`` with executor dask on an already started
-LocalCluster (the runner's own, ``runner.execute.start_local_cluster``) whose workers have
+as in a real run. Timed: ``runner.execution.execute`` with executor dask on an already started
+LocalCluster (the runner's own, ``runner.execution.start_local_cluster``) whose workers have
 imported the code and loaded the kernels (cluster start and warm-up are printed apart). Rounds
 alternate 1 and 2 workers. The machine's speed drifts by 10 % and more within a minute (other
 tenants of the host), so the figure is the median over rounds of each round's ratio (its two
@@ -55,7 +55,7 @@ def run_once(workers: int, tasks, root: Path) -> tuple[float, float, int, float]
     wall time, cluster start time, cases ok, CPU seconds the workers got meanwhile."""
     from dask.distributed import Client
 
-    from runner.execute import RunOptions, execute, start_local_cluster
+    from runner.execution import RunOptions, execute, start_local_cluster
     from runner.store import StudyStore
 
     t_start, cluster = timed(lambda: start_local_cluster(workers))
@@ -70,7 +70,7 @@ def run_once(workers: int, tasks, root: Path) -> tuple[float, float, int, float]
             before = client.run(time.process_time)
             wall, outcome = timed(lambda: execute(tasks, store, opts))
             after = client.run(time.process_time)
-        ok = sum(r["status"] == "ok" for r in outcome.records)
+        ok = outcome.ok
         return wall, t_start, ok, sum(after[w] - before[w] for w in after)
     finally:
         cluster.close()

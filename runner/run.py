@@ -8,7 +8,8 @@ from typing import Any
 
 import os
 
-from .execute import FAULT_ENV, CaseTask, Outcome, RunOptions, case_key, execute
+from .execution import FAULT_ENV, CaseTask, Outcome, RunOptions, case_key, execute
+from .execution.records import MANIFEST_UNITS
 from .provenance import now, provenance
 from .store import StoredStudy, StudyStore
 from .study import Study
@@ -88,8 +89,7 @@ def run_study(study: Study, root: Path, opts: RunOptions) -> StudySummary:
         "workers": opts.workers, "backend": opts.backend or "per study file", "cases": len(tasks),
         "cases_run": outcome.ran, "cases_reused": outcome.skipped, "interrupted": outcome.interrupted,
         **_fmu_checksums(study, opts.backend)}))
-    ok = sum(1 for r in outcome.records if r["status"] == "ok")
-    return StudySummary(study.name, store.dir, len(tasks), ok, outcome.failed, outcome.skipped,
+    return StudySummary(study.name, store.dir, len(tasks), outcome.ok, outcome.failed, outcome.skipped,
                         time.perf_counter() - start_wall, plots, outcome.interrupted)
 
 
@@ -108,15 +108,11 @@ def _fmu_checksums(study: Study, backend: str | None) -> dict[str, Any]:
 
 
 def _manifest_records(outcome: Outcome, params: list[dict], units: dict[str, str]) -> list[dict[str, Any]]:
-    """One row per case that has a record: status first, then parameters, then derived scalars."""
+    """One row per case that has a record (``CaseRecord.manifest_row``); adds the scalars' units to ``units``."""
     rows = []
     for rec in outcome.records:
-        row = {"case": rec["case"], "status": rec["status"], "error": rec["error"],
-               "wall_time_s": rec["wall_time_s"], "cached": bool(rec.get("cached", False)), "key": rec["key"]}
-        row.update(params[rec["case"]])
-        for name, value in rec.get("scalars", {}).items():
-            row[name] = value
-        units.update(rec.get("scalar_units", {}))
-        rows.append(row)
-    units.setdefault("wall_time_s", "s")
+        rows.append(rec.manifest_row(params[rec.case]))
+        units.update(rec.scalar_units)
+    for name, unit in MANIFEST_UNITS.items():
+        units.setdefault(name, unit)
     return rows

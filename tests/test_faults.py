@@ -130,7 +130,7 @@ def test_a_batched_case_is_the_same_in_any_chunk(write_study, tmp_path):
     path = write_study(BATCHED_SWEEPS)
     for workers in ("1", "2"):
         assert main(["run", str(path), "--out", str(tmp_path / workers), "-q", "--workers", workers]) == 0
-    from runner.execute import chunked
+    from runner.execution.chunks import chunked
 
     assert len(chunked(list(range(6)), 1, True)) < len(chunked(list(range(6)), 2, True))
     for i in range(6):
@@ -142,7 +142,7 @@ def test_a_batched_case_is_the_same_in_any_chunk(write_study, tmp_path):
 
 @pytest.mark.parametrize("cases, workers", [(2000, 2), (2000, 1), (100, 2), (7, 2), (20000, 8)])
 def test_guided_chunks_cover_the_cases_in_order_and_shrink_towards_the_end(cases, workers):
-    from runner.execute import MAX_CHUNK, chunked
+    from runner.execution.chunks import MAX_CHUNK, chunked
 
     chunks = chunked(list(range(cases)), workers, True)
     assert [t for c in chunks for t in c] == list(range(cases))

@@ -42,7 +42,7 @@ def register(sub) -> None:
 
 def handle(args) -> int:
     from ..claims import claims_of_study
-    from ..execute import RunOptions
+    from ..execution import RunOptions
     from ..run import run_study
     from ..study import StudyError, load_studies, parse_override
     from ..study.errors import Problem

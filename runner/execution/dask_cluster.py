@@ -1,0 +1,65 @@
+"""The Dask executor: chunks as tasks on a user's scheduler or on a quiet LocalCluster of our own."""
+
+from __future__ import annotations
+
+from typing import Iterator
+
+from .local_pool import forkserver_context
+from .records import CaseRecord
+from .tasks import CaseTask
+from .worker import failed_record, run_chunk
+
+#: Dask settings for the LocalCluster the runner starts (a user's --scheduler keeps its own). Its
+#: dashboard is off, so the workers' statistical profiler (a stack sample every 10 ms) and the
+#: system monitors (every 500 ms) feed nothing; the event-loop tick (a blocked-loop diagnostic,
+#: every 20 ms in each server), the nannies' memory checks (100 ms) and work stealing (queued root
+#: tasks go to whichever worker is free anyway) are slowed or off. With as many workers as cores
+#: the parent process and the workers' helper threads take their CPU from the workers: idle, these
+#: settings cut it from ~3 % of a core in the parent and ~2 % per worker to under 1 % each
+#: (benchmarks/bench_dask.py and BENCHMARKS.md for the effect on a sweep). The workers fork from
+#: the runner's preloaded forkserver instead of spawning: they start in ~0.1 s, and a case costs
+#: ~6 % less CPU in them than in a spawned worker that imports the runner once it is running
+#: (measured, not explained: BENCHMARKS.md (b)).
+QUIET_LOCAL_CLUSTER = {"distributed.worker.multiprocessing-method": "forkserver",
+                       "distributed.worker.profile.enabled": False,
+                       "distributed.admin.system-monitor.interval": "2s",
+                       "distributed.admin.tick.interval": "1s",
+                       "distributed.worker.memory.monitor-interval": "1s",
+                       "distributed.scheduler.work-stealing": False}
+
+
+def start_local_cluster(workers: int):
+    """A Dask LocalCluster of ``workers`` single-threaded worker processes, configured quietly."""
+    import dask
+    from dask.distributed import LocalCluster
+
+    forkserver_context()  # the nannies start their workers from it (QUIET_LOCAL_CLUSTER's method)
+    with dask.config.set(QUIET_LOCAL_CLUSTER):  # read when the servers start; nannies pass it on
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+
+
+def run_dask(chunks: list[list[CaseTask]], workers: int, scheduler: str | None) -> Iterator[CaseRecord]:
+    """Chunks as Dask tasks on a scheduler (``scheduler``) or on a LocalCluster the runner starts."""
+    try:
+        from dask.distributed import Client, as_completed
+    except ImportError:
+        raise RuntimeError("the dask executor needs the [dask] extra: pip install 'compliant-joint[dask]'") from None
+    cluster = None
+    if scheduler:
+        client = Client(scheduler)
+    else:
+        cluster = start_local_cluster(workers)
+        client = Client(cluster)
+    try:
+        futures = client.map(run_chunk, chunks, pure=False)
+        index = {f.key: c for f, c in zip(futures, chunks)}
+        for fut in as_completed(futures):
+            try:
+                yield from fut.result()
+            except Exception as exc:  # includes a worker killed mid-task (KilledWorker)
+                for task in index[fut.key]:
+                    yield failed_record(task, f"dask task failed: {type(exc).__name__}: {exc}")
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

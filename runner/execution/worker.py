@@ -1,0 +1,114 @@
+"""What runs inside a worker: a chunk of one study's cases, batch by batch, each case's file written.
+
+A failing case is data, not a crash of the sweep: it comes back as a ``CaseRecord`` with
+status "failed" and the error text. The parent collects the records and writes the manifest.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from pathlib import Path
+from typing import Any
+
+from ..backends.base import CaseTimeout, DivergenceError, time_limit
+from ..store import StudyStore
+from .faults import inject_fault
+from .records import CaseRecord
+from .tasks import CaseTask
+
+BATCH = 32  # cases a batchable kind advances together: past ~100 a batch's series outgrow the caches
+
+
+def run_task(task: CaseTask) -> CaseRecord:
+    """Run one case and write its file; never raises for a failing case (returns its record)."""
+    return run_chunk([task])[0]
+
+
+def run_chunk(tasks: list[CaseTask]) -> list[CaseRecord]:
+    """Run a chunk of one study's cases, batch by batch, each batch's files written before the next.
+
+    The chunk is the unit of scheduling (large, so the scheduler handles few tasks); the batch
+    is the unit of computing (small, so a worker's memory and cache footprint stay bounded):
+    measured per case, batches of 250 cost ~20 % more than batches of 8-64.
+    """
+    records: list[CaseRecord] = []
+    for start in range(0, len(tasks), BATCH):
+        records.extend(_run_batch(tasks[start:start + BATCH]))
+    return records
+
+
+def _run_batch(tasks: list[CaseTask]) -> list[CaseRecord]:
+    """Run cases of one study together (a batchable kind advances them as one batch).
+
+    Each case still gets its own file and record; a failure is attributed to its case.
+    """
+    from ..kinds import get_kind
+
+    start = time.perf_counter()
+    results: list[Any] = []
+    try:
+        for task in tasks:
+            inject_fault(task)
+        kind = get_kind(tasks[0].kind)
+        cases = [kind.Study.model_validate(t.case) for t in tasks]
+        limits = [getattr(getattr(c, "simulation", None), "time_limit", None) for c in cases]
+        limit = None if any(lim is None for lim in limits) else sum(limits)
+        with time_limit(limit):
+            results = kind.run_batch(cases, tasks[0].backend) if len(cases) > 1 else [_run_one(kind, cases[0], tasks[0])]
+    except Exception as exc:
+        if len(tasks) > 1:  # attribute the failure: run each case on its own
+            return [_run_batch([t])[0] for t in tasks]
+        results = [exc]
+    per_case = (time.perf_counter() - start) / len(tasks)
+    return [_finish(task, result, per_case) for task, result in zip(tasks, results)]
+
+
+def _run_one(kind, case, task: CaseTask):
+    try:
+        return kind.run_case(case, task.backend)
+    except Exception as exc:
+        return exc
+
+
+def _finish(task: CaseTask, result: Any, wall: float) -> CaseRecord:
+    """Write a case's file and make its record (or record its failure)."""
+    record = CaseRecord(task.index, key=task.key, wall_time_s=wall)
+    try:
+        if isinstance(result, Exception):
+            raise result
+        store = StudyStore(Path(task.root), task.study)
+        meta = {"case": task.index, "key": task.key, "study": task.study, "kind": task.kind,
+                "scalars": result.scalars, "scalar_units": result.scalar_units}
+        traj = result.trajectory
+        if traj is not None:
+            store.write_case(task.index, traj.time, traj.columns, traj.units, meta)
+        else:
+            store.write_case(task.index, None, {}, {}, meta)
+        record.scalars, record.scalar_units = result.scalars, result.scalar_units
+    except Exception as exc:  # a failing case is data, not a crash of the sweep
+        record.status = "failed"
+        record.error = f"{type(exc).__name__}: {exc}"
+        if not _is_expected(exc):
+            record.error += "\n" + "".join(traceback.format_exception(exc, limit=4))
+    return record
+
+
+def _is_expected(exc: Exception) -> bool:
+    from fmu_src.model import ModelParameterError
+
+    return isinstance(exc, (DivergenceError, CaseTimeout, ModelParameterError))
+
+
+def cached_record(store: StudyStore, task: CaseTask) -> CaseRecord | None:
+    """The record of a case whose stored file has this task's key (reused, not run), or None."""
+    meta = store.case_meta(task.index)
+    if not meta or meta.get("key") != task.key:
+        return None
+    return CaseRecord(task.index, key=task.key, wall_time_s=0.0, cached=True,
+                      scalars=meta.get("scalars", {}), scalar_units=meta.get("scalar_units", {}))
+
+
+def failed_record(task: CaseTask, reason: str) -> CaseRecord:
+    """The record of a case whose worker did not come back (it died, or Dask lost the task)."""
+    return CaseRecord(task.index, status="failed", error=reason, key=task.key)
