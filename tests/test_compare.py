@@ -13,9 +13,9 @@ import math
 import numpy as np
 import pytest
 
-from runner.claims import QualitativeClaim, ScalarClaim, SeriesClaim, TrendClaim, OrderingClaim
+from runner.reference.claims_file import QualitativeClaim, ScalarClaim, SeriesClaim, TrendClaim, OrderingClaim
 from runner.compare import ScalarTolerance, TubeTolerance, Verdict, compare_scalar, compare_trajectory, tube
-from runner.compare.evaluate import StudyResults, classify_against, evaluate_claim
+from runner.reference.evaluate import StudyResults, classify_against, evaluate_claim
 from runner.store import StudyStore
 
 T = np.linspace(0.0, 10.0, 2001)  # 5 ms grid

@@ -13,7 +13,7 @@ import pandas as pd
 import pyarrow.parquet as pq
 import pytest
 
-from runner import baseline as bl
+from runner.regression import baseline as bl
 from runner.cli import main
 from runner.store import StudyStore
 

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from runner.cli import main
-from runner.report import index_studies, index_verdicts
+from html_tables import index_studies, index_verdicts
 
 STUDY = """
 name: linear_oscillator

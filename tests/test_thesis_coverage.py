@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from runner.claims import REFERENCE_DIR, claims_of_study
+from runner.reference.claims_file import REFERENCE_DIR, claims_of_study
 from runner.study import load_studies
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -75,7 +75,7 @@ def test_case_has_a_study_with_reference_claims(studies, name):
 @pytest.mark.slow
 def test_full_thesis_run_gives_every_case_verdicts(tmp_path):
     """The README's main job end to end: every listed study appears in the index with verdicts."""
-    from runner.report import index_studies, index_verdicts
+    from html_tables import index_studies, index_verdicts
 
     out = tmp_path / "results"
     run = subprocess.run([sys.executable, "-m", "runner.cli", "run", str(THESIS), "--out", str(out), "-q"],

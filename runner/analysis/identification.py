@@ -148,12 +148,12 @@ def identify_damping(time: np.ndarray, theta: np.ndarray, inertia: float, a: flo
 def read_series(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     """(time [s], theta [rad]) from a CSV or Parquet file with columns ``time`` and ``theta``.
 
-    Read by runner.compare.reference.read_table, the project's reader of measured data:
+    Read by runner.reference.reference_data.read_table, the project's reader of measured data:
     CSV lines starting with ``#`` are comments (where the data come from), units may be
     given as ``time [ms]``, ``theta [deg]`` (CSV header) or field metadata (Parquet) and
     are converted; a column without a unit is taken as SI. The file is only read.
     """
-    from ..compare.reference import read_table
+    from ..reference.reference_data import read_table
     from ..units import to_si
 
     p = Path(path)

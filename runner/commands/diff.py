@@ -32,7 +32,8 @@ def register(sub) -> None:
 def handle(args) -> int:
     import sys
 
-    from ..baseline import DiffTolerances, diff_results, format_table, write_diff_report
+    from ..regression.diff_report import format_table, write_diff_report
+    from ..regression.results_diff import DiffTolerances, diff_results
 
     for name in ("atol", "rtol", "xtol"):
         value = getattr(args, name)

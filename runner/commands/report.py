@@ -23,12 +23,12 @@ def register(sub) -> None:
 def handle(args) -> int:
     import sys
 
-    from ..report import Reports, study_folders, write_reports, write_study_report
+    from ..report import REPORT_NAME, Reports, study_folders, write_reports, write_study_report
 
     folder: Path = args.folder
     if (folder / "cases.parquet").is_file():
         report = write_study_report(folder, args.reference)
-        written = Reports(report.path, [report])
+        written = Reports(folder / REPORT_NAME, [report])
     elif folder.is_dir() and study_folders(folder):
         written = write_reports(folder, args.reference)
     else:
@@ -44,6 +44,6 @@ def summary(written) -> str:
     """One line: where the report is and how the claims came out."""
     from ..compare.verdict import Verdict
 
-    results = [r for s in written.studies for r in s.results]
-    counts = ", ".join(f"{sum(r.verdict is v for r in results)} {v}" for v in Verdict)
-    return f"report: {written.index.resolve()} ({len(written.studies)} studies, {len(results)} claims: {counts})"
+    claims = [c for s in written.studies for c in s.claims]
+    counts = ", ".join(f"{sum(c.verdict is v for c in claims)} {v}" for v in Verdict)
+    return f"report: {written.index.resolve()} ({len(written.studies)} studies, {len(claims)} claims: {counts})"

@@ -41,7 +41,7 @@ def register(sub) -> None:
 
 
 def handle(args) -> int:
-    from ..claims import claims_of_study
+    from ..reference.claims_file import claims_of_study
     from ..execution import RunOptions
     from ..run import run_study
     from ..study import StudyError, load_studies, parse_override
@@ -74,7 +74,7 @@ def handle(args) -> int:
     if not args.no_report:
         _report(args.out, args.reference)
     if args.update_baseline:
-        from ..baseline import BaselineEntry, update_baseline
+        from ..regression.baseline import BaselineEntry, update_baseline
 
         entries = [BaselineEntry(study.name, study.path, summary.wall_time_s, summary.failed)
                    for study, summary in summaries]

@@ -19,7 +19,7 @@ def register(sub) -> None:
 
 
 def handle(args) -> int:
-    from ..claims import REFERENCE_DIR, claims_of_study
+    from ..reference.claims_file import REFERENCE_DIR, claims_of_study
     from ..study import load_studies, parse_override
 
     overrides = dict(parse_override(o) for o in args.overrides)

@@ -1,13 +1,13 @@
-"""HTML reports from stored results: per study (report.html) and an index over a results folder.
+"""HTML reports from stored results: per study (report.html, verdicts.json) and an index over a results folder.
 
-    from runner.report import write_reports, index_verdicts
+    from runner.report import write_reports
     written = write_reports(Path("results"))        # every study folder under results/
-    [(v.study, v.claim, v.verdict) for v in index_verdicts(written.index)]   # what the page states
-    index_studies(written.index)                                             # the studies it lists
+    [(s.study, v.claim, v.verdict) for s in written.studies for v in s.claims]
 
 Reports only read results (manifests, case files, provenance, plots) and the claims
-files under results/reference/; they write report.html, index.html and their own
-figures (plots/claim-*.png). See docs/reports.md.
+files under results/reference/; they write report.html, verdicts.json, index.html and
+their own figures (plots/claim-*.png). The index is built from the verdicts.json files.
+See docs/reports.md.
 """
 
 from __future__ import annotations
@@ -17,12 +17,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable
 
-from ..claims import REFERENCE_DIR
-from .index import INDEX_NAME, IndexVerdict, index_studies, index_verdicts, table_rows, write_index
-from .study import REPORT_NAME, StudyReport, disagreement, write_study_report
+from ..reference.claims_file import REFERENCE_DIR
+from ..reference.verdicts_file import StudyVerdicts
+from .index import INDEX_NAME, read_study_verdicts, write_index
+from .study_report import REPORT_NAME, disagreement, write_study_report
 
-__all__ = ["INDEX_NAME", "REPORT_NAME", "IndexVerdict", "Reports", "StudyReport", "disagreement", "index_studies",
-           "index_verdicts", "study_folders", "table_rows", "write_index", "write_reports", "write_study_report"]
+__all__ = ["INDEX_NAME", "REPORT_NAME", "Reports", "disagreement", "read_study_verdicts", "study_folders",
+           "write_index", "write_reports", "write_study_report"]
 
 
 def study_folders(root: Path) -> list[Path]:
@@ -32,30 +33,32 @@ def study_folders(root: Path) -> list[Path]:
 
 @dataclass
 class Reports:
-    """What ``write_reports`` wrote: the index and each study's report."""
+    """What ``write_reports`` wrote: the index and each study's verdicts."""
 
     index: Path
-    studies: list[StudyReport]
+    studies: list[StudyVerdicts]
 
     @property
     def errors(self) -> list[str]:
         """Studies whose claims could not be judged at all (an invalid claims file, a failed report)."""
-        return [f"{r.name}: {r.error}" for r in self.studies if r.error]
+        return [f"{s.study}: {s.error}" for s in self.studies if s.error]
 
 
 def write_reports(root: Path, reference_dir: Path = REFERENCE_DIR, studies: Iterable[Path] | None = None) -> Reports:
-    """Write every study's report.html and the index over them.
+    """Write every study's report.html and verdicts.json, then the index over them.
 
-    A study whose report cannot be drawn is listed in the index with the error, so one
-    broken study does not hide the others' verdicts.
+    A study whose report cannot be drawn gets a verdicts.json that holds the error, so the
+    index lists it and one broken study does not hide the others' verdicts.
     """
     root = Path(root)
-    reports = []
-    for folder in (study_folders(root) if studies is None else list(studies)):
+    folders = study_folders(root) if studies is None else list(studies)
+    written = []
+    for folder in folders:
         try:
-            reports.append(write_study_report(folder, reference_dir, index_href=f"../{INDEX_NAME}"))
+            written.append(write_study_report(folder, reference_dir, index_href=f"../{INDEX_NAME}"))
         except Exception as exc:  # noqa: BLE001 - reported, the other studies go on
             print(f"warning: report of {folder.name} failed: {type(exc).__name__}: {exc}", file=sys.stderr)
-            reports.append(StudyReport(folder.name, folder, "", "", "", None, 0, 0,
-                                       error=f"report failed: {type(exc).__name__}: {exc}"))
-    return Reports(write_index(root, reports), reports)
+            failed = StudyVerdicts(folder.name, error=f"report failed: {type(exc).__name__}: {exc}")
+            failed.write(folder)
+            written.append(failed)
+    return Reports(write_index(root, folders), written)

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..compare.evaluate import ClaimResult
+from ..reference.claim_results import ClaimResult
 from ..plots import MAX_LINES, axis_label, pyplot
 
 

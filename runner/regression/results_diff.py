@@ -5,46 +5,40 @@ column, with the comparisons of ``runner.compare``: each case file by the tolera
 tube (time series) or cell by cell (tables), the manifest by assert_allclose for
 numbers and equality for everything else (status, parameters, labels). Timings and
 bookkeeping (wall time, reuse flag, case key) and provenance are not compared: they
-change from run to run without the results changing.
+change from run to run without the results changing. Where both study folders hold a
+verdicts.json (the report step writes it), each claim's verdict must be the same too;
+a claim judged on one side only cannot be compared.
 
 Exit code of ``cjoint diff`` (``ResultsDiff.exit_code``):
 
 - 2, cannot compare: a folder is missing or holds no study, the two folders hold
   different studies, a study's cases differ (missing or extra), its kind changed, or
   (when nothing failed) a column is new, gone, or changed unit or type;
-- 1, regression: some value is outside the tolerances;
+- 1, regression: some value is outside the tolerances, or a claim's verdict changed;
 - 0, same.
 
-The baseline holds manifests, case files and provenance of studies that are small and
-fast enough to re-run in CI (``update_baseline``), and ``studies.txt`` listing their
-study files, which ``.ci/run`` re-runs. Case files are kept at full resolution: a
-downsampled baseline would need interpolation tolerances that hide real changes.
 """
 
 from __future__ import annotations
 
 import math
 import re
-import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import pandas as pd
 
-from .compare.frames import FrameComparison, FrameTolerances, compare_frames
-from .compare.scalar import ScalarTolerance
-from .compare.trajectory import TubeTolerance
-from .compare.verdict import Verdict
-from .provenance import ROOT
-from .store import StoreError, StudyStore, atomic_write_bytes
+from ..compare.frames import FrameComparison, FrameTolerances, compare_frames
+from ..compare.scalar import ScalarTolerance
+from ..compare.trajectory import TubeTolerance
+from ..compare.verdict import Verdict
+from ..execution.records import VOLATILE_COLUMNS
+from ..paths import DIFF_ATOL, DIFF_RTOL, DIFF_XTOL
+from ..reference.verdicts_file import VERDICTS_NAME, StudyVerdicts
+from ..store import StoreError, StudyStore
 
-from .paths import BASELINE_DIR, DIFF_ATOL, DIFF_RTOL, DIFF_XTOL  # noqa: E402
-STUDY_LIST = "studies.txt"
-IGNORED = ("wall_time_s", "cached", "key")
+IGNORED = VOLATILE_COLUMNS  # wall time, reuse flag, case key: they change without the results changing
 TIMING = re.compile(r"(^|_)(wall_time|elapsed|cpu_time|run_time|runtime)(_|$)")
-MAX_STUDY_BYTES = 1_000_000
-MAX_TOTAL_BYTES = 5_000_000
-MAX_STUDY_SECONDS = 30.0  # a study that takes longer is too slow to re-run in CI
 
 
 @dataclass(frozen=True)
@@ -60,6 +54,30 @@ class DiffTolerances:
                                scalar=ScalarTolerance(atol=self.atol, rtol=self.rtol))
 
 
+@dataclass(frozen=True)
+class VerdictComparison:
+    """One claim's verdict in the results against the baseline's (None: not judged on that side)."""
+
+    claim: str
+    result: str | None
+    baseline: str | None
+
+    @property
+    def verdict(self) -> Verdict:
+        if self.result is None or self.baseline is None:
+            return Verdict.NOT_COMPARABLE
+        return Verdict.PASS if self.result == self.baseline else Verdict.FAIL
+
+    @property
+    def reason(self) -> str:
+        if self.result is None or self.baseline is None:
+            side = "results" if self.result is None else "baseline"
+            return f"the claim has no verdict in the {side}"
+        if self.result == self.baseline:
+            return f"{self.result} in both"
+        return f"{self.baseline} in the baseline, {self.result} now"
+
+
 @dataclass
 class StudyDiff:
     name: str
@@ -67,12 +85,13 @@ class StudyDiff:
     manifest: FrameComparison | None = None
     cases: dict[int, FrameComparison] = field(default_factory=dict)
     case_problems: dict[int, str] = field(default_factory=dict)
+    verdicts: list[VerdictComparison] = field(default_factory=list)  # empty unless both have verdicts.json
 
     @property
     def verdict(self) -> Verdict:
         if self.problem or self.case_problems:
             return Verdict.NOT_COMPARABLE
-        parts = ([self.manifest] if self.manifest else []) + list(self.cases.values())
+        parts = ([self.manifest] if self.manifest else []) + list(self.cases.values()) + self.verdicts
         verdicts = {p.verdict for p in parts}
         if Verdict.FAIL in verdicts:
             return Verdict.FAIL
@@ -115,12 +134,17 @@ class ResultsDiff:
                     if col.verdict is not Verdict.PASS:
                         rows.append({"study": s.name, "where": where, "column": col.column, "verdict": str(col.verdict),
                                      "worst": col.worst_deviation, "at": col.worst_at, "reason": col.reason})
+            rows += [{"study": s.name, "where": "verdicts", "column": v.claim, "verdict": str(v.verdict),
+                      "worst": math.nan, "at": math.nan, "reason": v.reason}
+                     for v in s.verdicts if v.verdict is not Verdict.PASS]
         return rows
 
     def summary(self) -> str:
         word = {0: "same", 1: "REGRESSION", 2: "CANNOT COMPARE"}[self.exit_code]
         n_cases = sum(len(s.cases) for s in self.studies)
-        return (f"{word}: {len(self.studies)} studies, {n_cases} case files compared against {self.baseline} "
+        n_claims = sum(len(s.verdicts) for s in self.studies)
+        claims = f", {n_claims} claim verdicts" if n_claims else ""
+        return (f"{word}: {len(self.studies)} studies, {n_cases} case files{claims} compared against {self.baseline} "
                 f"(atol {self.tolerances.atol:g}, rtol {self.tolerances.rtol:g}, xtol {self.tolerances.xtol:g}); "
                 f"{len(self.differences())} differences")
 
@@ -187,7 +211,22 @@ def diff_study(result_dir: Path, baseline_dir: Path, tolerances: DiffTolerances 
         out.cases[case] = compare_frames(f_ours, f_theirs, x="time", tolerances=frames,
                                          ignore=_ignored(f_ours, f_theirs), result_units=u_ours,
                                          baseline_units=u_theirs)
+    try:
+        out.verdicts = diff_verdicts(result_dir, baseline_dir)
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        out.problem = f"cannot read a {VERDICTS_NAME}: {type(exc).__name__}: {exc}"
     return out
+
+
+def diff_verdicts(result_dir: Path, baseline_dir: Path) -> list[VerdictComparison]:
+    """Claim by claim, when both study folders hold a verdicts.json (else nothing to compare)."""
+    if not ((result_dir / VERDICTS_NAME).is_file() and (baseline_dir / VERDICTS_NAME).is_file()):
+        return []
+    ours, theirs = StudyVerdicts.read(result_dir), StudyVerdicts.read(baseline_dir)
+    now = {c.claim: str(c.verdict) for c in ours.claims}
+    before = {c.claim: str(c.verdict) for c in theirs.claims}
+    order = list(before) + [c for c in now if c not in before]
+    return [VerdictComparison(c, now.get(c), before.get(c)) for c in order]
 
 
 def _by_case(manifest: pd.DataFrame) -> pd.DataFrame:
@@ -197,116 +236,3 @@ def _by_case(manifest: pd.DataFrame) -> pd.DataFrame:
 def _ignored(*frames: pd.DataFrame) -> list[str]:
     names = {c for f in frames for c in f.columns}
     return [c for c in names if c in IGNORED or TIMING.search(c)]
-
-
-def write_diff_report(diff: ResultsDiff, path: Path) -> Path:
-    """A markdown report of the diff: the verdict, then every column that is not the same."""
-    lines = [f"# cjoint diff: {diff.results} against {diff.baseline}", "", diff.summary(), ""]
-    lines += ["| study | verdict | case files |", "|---|---|---|"]
-    lines += [f"| {s.name} | {s.verdict} | {len(s.cases)} |" for s in diff.studies]
-    rows = diff.differences()
-    if rows:
-        lines += ["", "## Differences", "", "| study | where | column | verdict | worst deviation | at | reason |",
-                  "|---|---|---|---|---|---|---|"]
-        lines += [f"| {r['study']} | {r['where']} | {r['column']} | {r['verdict']} | {_g(r['worst'])} | {_g(r['at'])} "
-                  f"| {str(r['reason']).replace('|', '/')} |" for r in rows]
-    atomic_write_bytes(Path(path), ("\n".join(lines) + "\n").encode())
-    return Path(path)
-
-
-def format_table(rows: list[dict], limit: int = 25) -> str:
-    """The short table ``cjoint diff`` prints."""
-    if not rows:
-        return ""
-    head = ("study", "where", "column", "verdict", "worst", "reason")
-    body = [(r["study"], r["where"], r["column"], r["verdict"], _g(r["worst"]), str(r["reason"])[:90])
-            for r in rows[:limit]]
-    widths = [max(len(str(x)) for x in col) for col in zip(head, *body)]
-    fmt = "  ".join(f"{{:<{w}}}" for w in widths)
-    out = [fmt.format(*head)] + [fmt.format(*map(str, b)) for b in body]
-    if len(rows) > limit:
-        out.append(f"... {len(rows) - limit} more in the diff report")
-    return "\n".join(out)
-
-
-def _g(value: float) -> str:
-    return "" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.3g}"
-
-
-# -- accepting results ------------------------------------------------------------------
-@dataclass(frozen=True)
-class BaselineEntry:
-    name: str
-    study_file: Path
-    wall_time_s: float
-    failed: int
-
-
-def folder_bytes(folder: Path) -> int:
-    return sum(p.stat().st_size for p in _baseline_files(folder))
-
-
-def _baseline_files(folder: Path) -> list[Path]:
-    """What the baseline keeps of a study: the manifest, the case files, the provenance (no plots, no reports)."""
-    files = [folder / "cases.parquet", folder / "provenance.json"]
-    return [f for f in files if f.exists()] + sorted((folder / "cases").glob("case-*.parquet"))
-
-
-def update_baseline(results: Path, entries: list[BaselineEntry], baseline: Path = BASELINE_DIR) -> list[str]:
-    """Copy accepted studies from ``results`` into ``baseline`` and list their study files; returns messages.
-
-    Studies are taken smallest first. A study is accepted when every case succeeded, its files
-    fit ``MAX_STUDY_BYTES`` and
-    the baseline's total stays under ``MAX_TOTAL_BYTES``, and it ran within
-    ``MAX_STUDY_SECONDS`` (CI re-runs it). Others are skipped with the reason.
-    """
-    baseline = Path(baseline)
-    baseline.mkdir(parents=True, exist_ok=True)
-    listed = _read_list(baseline)
-    messages = []
-    # smallest first, so that the size cap keeps as many studies as it can (not the first alphabetically)
-    for entry in sorted(entries, key=lambda e: folder_bytes(Path(results) / e.name)):
-        source = Path(results) / entry.name
-        size = folder_bytes(source)
-        others = sum(folder_bytes(p) for n, p in study_names(baseline).items() if n != entry.name)
-        why = (f"{entry.failed} cases failed" if entry.failed else
-               f"{size / 1e6:.2f} MB exceeds {MAX_STUDY_BYTES / 1e6:.1f} MB" if size > MAX_STUDY_BYTES else
-               f"the baseline would exceed {MAX_TOTAL_BYTES / 1e6:.0f} MB" if others + size > MAX_TOTAL_BYTES else
-               f"it ran {entry.wall_time_s:.0f} s, more than {MAX_STUDY_SECONDS:.0f} s"
-               if entry.wall_time_s > MAX_STUDY_SECONDS else "")
-        if why:
-            messages.append(f"baseline: {entry.name} not accepted: {why}")
-            continue
-        target = StudyStore(baseline, entry.name).dir
-        if target.exists():
-            shutil.rmtree(target)
-        (target / "cases").mkdir(parents=True)
-        for f in _baseline_files(source):
-            shutil.copy2(f, target / f.relative_to(source))
-        listed[entry.name] = _relative(entry.study_file)
-        messages.append(f"baseline: {entry.name} accepted ({size / 1e3:.0f} kB, {entry.wall_time_s:.1f} s)")
-    _write_list(baseline, {n: f for n, f in listed.items() if n in study_names(baseline)})
-    return messages
-
-
-def _relative(path: Path) -> str:
-    path = Path(path).resolve()
-    return path.relative_to(ROOT).as_posix() if ROOT in path.parents else str(path)
-
-
-def _read_list(baseline: Path) -> dict[str, str]:
-    """studies.txt: ``<study file>  # <study name>`` per line."""
-    path = baseline / STUDY_LIST
-    out = {}
-    if path.exists():
-        for line in path.read_text().splitlines():
-            file, _, name = line.partition("#")
-            if file.strip() and name.strip():
-                out[name.strip()] = file.strip()
-    return out
-
-
-def _write_list(baseline: Path, listed: dict[str, str]) -> None:
-    lines = ["# study files that .ci/run re-runs and diffs against this folder (cjoint run --update-baseline)"]
-    lines += [f"{file}  # {name}" for name, file in sorted(listed.items())]
-    atomic_write_bytes(baseline / STUDY_LIST, ("\n".join(lines) + "\n").encode())

@@ -1,6 +1,6 @@
 """Read reference data (a digitised thesis curve, a committed baseline) from CSV or Parquet, with units.
 
-The only file I/O of ``runner.compare``. Units come from where each format keeps them:
+Units come from where each format keeps them:
 
 - CSV: in the header, as ``name [unit]`` (``time [s], theta [deg]``); lines starting
   with ``#`` are comments, so a file can say where its numbers come from;
@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
 
-from runner.units import UnitError, to_si
+from ..units import UnitError, to_si
 
 _HEADER = re.compile(r"\s*(?P<name>.*?)\s*\[(?P<unit>[^\]]*)\]\s*")
 
@@ -69,7 +69,7 @@ def read_table(path: str | Path, units: Mapping[str, str] | None = None) -> tupl
     return frame, found
 
 
-def read_series(path: str | Path, x: str, y: str, units: Mapping[str, str] | None = None) -> ReferenceSeries:
+def read_reference_series(path: str | Path, x: str, y: str, units: Mapping[str, str] | None = None) -> ReferenceSeries:
     """Columns ``x`` and ``y`` of a reference file, converted to ``units`` where given."""
     frame, found = read_table(path, {k: v for k, v in (units or {}).items() if k in (x, y)})
     for name in (x, y):

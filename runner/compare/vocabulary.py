@@ -1,7 +1,7 @@
-"""Qualitative claims (the thesis's words) against the software's own classification.
+"""The vocabulary of qualitative claims (the thesis's words), judged against the software's own classification.
 
 A claim is a short string in a small vocabulary; ``parse_claim`` turns it into a
-``Claim`` and ``compare_claim`` checks it against ``Evidence``, the software's findings.
+``WordClaim`` and ``compare_claim`` checks it against ``Evidence``, the software's findings.
 Words are matched case-insensitively.
 
 | kind          | claim strings (examples)                                  | evidence used          |
@@ -61,7 +61,7 @@ class ClaimKind(str, Enum):
 
 
 @dataclass(frozen=True)
-class Claim:
+class WordClaim:
     """A parsed claim; only the fields of its kind are set."""
 
     text: str
@@ -106,7 +106,7 @@ class Evidence:
 class ClaimComparison:
     """Verdict on one claim; ``software`` states the finding it was judged on, in words."""
 
-    claim: Claim
+    claim: WordClaim
     verdict: Verdict
     software: str
     reason: str
@@ -137,33 +137,33 @@ _TREND = re.compile(r"(?P<quantity>.*?)\s*(?:monotonically\s+|strictly\s+)?\b(?P
                     + r")\b(?:\s+from\s+(?P<start>.+?)\s+to\s+(?P<end>.+))?", re.IGNORECASE)
 
 
-def parse_claim(text: str) -> Claim:
+def parse_claim(text: str) -> WordClaim:
     """Read a claim string (see the module docstring for the vocabulary)."""
     raw = " ".join(str(text).split())
     low = raw.lower()
     if m := _PERIOD.fullmatch(low):
-        return Claim(raw, ClaimKind.PERIOD, period=int(m[1]))
+        return WordClaim(raw, ClaimKind.PERIOD, period=int(m[1]))
     for pattern, kind in _WORDS:
         if re.fullmatch(pattern, low):
-            return Claim(raw, kind)
+            return WordClaim(raw, kind)
     if m := _ORDER.fullmatch(raw):
-        return Claim(raw, ClaimKind.ORDER, left=m["left"].strip(), op=m["op"], right=m["right"].strip(),
+        return WordClaim(raw, ClaimKind.ORDER, left=m["left"].strip(), op=m["op"], right=m["right"].strip(),
                      quantity=(m["quantity"] or "").strip() or None)
     if m := _SIGN.fullmatch(raw):
-        return Claim(raw, ClaimKind.ORDER, left=m["left"].strip(), op=">" if m["sign"].lower() == "positive" else "<",
+        return WordClaim(raw, ClaimKind.ORDER, left=m["left"].strip(), op=">" if m["sign"].lower() == "positive" else "<",
                      right="0")
     if m := _MORE_THAN.fullmatch(raw):
-        return Claim(raw, ClaimKind.ORDER, left=m["left"].strip(), op=_MORE[m["more"].lower()],
+        return WordClaim(raw, ClaimKind.ORDER, left=m["left"].strip(), op=_MORE[m["more"].lower()],
                      right=m["right"].strip(), quantity=m["quantity"].strip() or None)
     if m := _TREND.fullmatch(raw):
         direction = "increasing" if m["verb"].lower() in _UP else "decreasing"
-        return Claim(raw, ClaimKind.TREND, direction=direction, quantity=m["quantity"].strip() or None,
+        return WordClaim(raw, ClaimKind.TREND, direction=direction, quantity=m["quantity"].strip() or None,
                      start=m["start"], end=m["end"])
-    raise ClaimError(f"claim {text!r} is not in the vocabulary (see runner.compare.claims)")
+    raise ClaimError(f"claim {text!r} is not in the vocabulary (see runner.compare.vocabulary)")
 
 
 # -- judging ---------------------------------------------------------------------------
-def compare_claim(claim: str | Claim, evidence: Evidence) -> ClaimComparison:
+def compare_claim(claim: str | WordClaim, evidence: Evidence) -> ClaimComparison:
     """Judge one claim against the software's evidence."""
     claim = parse_claim(claim) if isinstance(claim, str) else claim
     judge = {ClaimKind.ORDER: _judge_order, ClaimKind.TREND: _judge_trend,
@@ -186,7 +186,7 @@ def _dynamics_finding(ev: Evidence) -> str:
     return ", ".join(parts) or "no period or chaos classification"
 
 
-def _judge_dynamics(claim: Claim, ev: Evidence) -> _Judged:
+def _judge_dynamics(claim: WordClaim, ev: Evidence) -> _Judged:
     found = _dynamics_finding(ev)
     periodic = True if ev.period is not None else (False if ev.max_period is not None or ev.chaotic else None)
     kind = claim.kind
@@ -206,7 +206,7 @@ def _judge_dynamics(claim: Claim, ev: Evidence) -> _Judged:
     return _holds(periodic == (kind is ClaimKind.PERIODIC)), found, ""
 
 
-def _judge_jump(claim: Claim, ev: Evidence) -> _Judged:
+def _judge_jump(claim: WordClaim, ev: Evidence) -> _Judged:
     if ev.jump is None:
         return Verdict.NOT_COMPARABLE, "no jump classification", "the software has no jump verdict for this case"
     return _holds(ev.jump == (claim.kind is ClaimKind.JUMP)), "jump" if ev.jump else "no jump", ""
@@ -222,7 +222,7 @@ def _operand(name: str, values: Mapping[str, float]) -> float | None:
     return None if value is None else float(value)
 
 
-def _judge_order(claim: Claim, ev: Evidence) -> _Judged:
+def _judge_order(claim: WordClaim, ev: Evidence) -> _Judged:
     left, right = _operand(claim.left, ev.values), _operand(claim.right, ev.values)
     missing = [n for n, v in ((claim.left, left), (claim.right, right)) if v is None or math.isnan(v)]
     if missing:
@@ -233,7 +233,7 @@ def _judge_order(claim: Claim, ev: Evidence) -> _Judged:
     return _holds(_OPS[claim.op](left, right)), found, margin
 
 
-def _judge_trend(claim: Claim, ev: Evidence) -> _Judged:
+def _judge_trend(claim: WordClaim, ev: Evidence) -> _Judged:
     if ev.sequence is None or len(ev.sequence) < 2:
         return Verdict.NOT_COMPARABLE, "", "a trend needs an ordered sequence of at least two values"
     seq = np.asarray(ev.sequence, dtype=float)

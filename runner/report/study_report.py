@@ -1,21 +1,25 @@
-"""One study's report.html: verdicts on its reference claims, figures, cases, parameters, provenance.
+"""One study's report.html and verdicts.json: verdicts on its reference claims, figures, cases, parameters,
+provenance.
 
 Everything is read from the stored results (manifest, case files, provenance.json,
 plots/), so ``cjoint report`` can regenerate it without running anything. The report
-writes only report.html and its own figures (plots/claim-*.png) in the study folder.
+writes only report.html, verdicts.json and its own figures (plots/claim-*.png) in the
+study folder. The verdict table is drawn from the same ``ClaimVerdict`` records that go
+into verdicts.json, so the page and the file cannot disagree.
 """
 
 from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..claims import REFERENCE_DIR, claims_of_study
-from ..compare.evaluate import ClaimResult, StudyResults, evaluate_claims
 from ..compare.verdict import Verdict
+from ..reference.claim_results import ClaimResult
+from ..reference.claims_file import REFERENCE_DIR, claims_of_study
+from ..reference.evaluate import StudyResults, evaluate_claims
+from ..reference.verdicts_file import ClaimVerdict, StudyVerdicts
 from ..store import atomic_write_bytes
 from ..study.errors import StudyError
 from . import html as h
@@ -27,60 +31,38 @@ MAX_CASE_ROWS = 200
 SCALAR_CAPTION = "scalar claims: computed against claimed value (claims of value 0 are in the table only)"
 
 
-@dataclass
-class StudyReport:
-    """What the index needs to know about one study's report."""
-
-    name: str
-    dir: Path
-    kind: str
-    title: str
-    source: str
-    reference: str | None
-    cases: int
-    ok: int
-    results: list[ClaimResult] = field(default_factory=list)
-    error: str = ""  # a claims file that could not be read
-
-    @property
-    def path(self) -> Path:
-        return self.dir / REPORT_NAME
-
-    def count(self, verdict: Verdict) -> int:
-        return sum(r.verdict is verdict for r in self.results)
-
-
 def write_study_report(study_dir: Path, reference_dir: Path = REFERENCE_DIR, index_href: str | None = None
-                       ) -> StudyReport:
-    """Evaluate the study's claims and write its report.html; returns the summary for the index."""
+                       ) -> StudyVerdicts:
+    """Evaluate the study's claims, write its verdicts.json and report.html; returns the verdicts."""
     results = StudyResults(study_dir)
     meta = results.meta
     manifest = results.manifest
-    report = StudyReport(results.name, results.dir, meta.get("kind", ""), meta.get("title") or "",
-                         meta.get("source") or "", meta.get("reference"), len(manifest),
-                         int((manifest["status"] == "ok").sum()))
-    if report.reference:
+    verdicts = StudyVerdicts(results.name, meta.get("kind", ""), meta.get("title") or "", meta.get("source") or "",
+                             meta.get("reference"), len(manifest), int((manifest["status"] == "ok").sum()))
+    claim_results: list[ClaimResult] = []
+    if verdicts.reference:
         try:
-            claims = claims_of_study(results.name, report.reference, reference_dir)
-            report.results = evaluate_claims(results, claims, reference_dir)
+            claims = claims_of_study(results.name, verdicts.reference, reference_dir)
+            claim_results = evaluate_claims(results, claims, reference_dir)
         except StudyError as exc:
-            report.error = "; ".join(str(p) for p in exc.problems)
-    figures = _claim_figures(results, report.results)
-    body = _render(results, report, figures, index_href)
-    atomic_write_bytes(report.path, h.page(f"{report.name}: report", body).encode())
-    return report
+            verdicts.error = "; ".join(str(p) for p in exc.problems)
+    verdicts.claims = [ClaimVerdict.of(r) for r in claim_results]
+    verdicts.write(results.dir)
+    figures = _claim_figures(results, claim_results)
+    body = _render(results, verdicts, figures, index_href)
+    atomic_write_bytes(results.dir / REPORT_NAME, h.page(f"{verdicts.study}: report", body).encode())
+    return verdicts
 
 
-def disagreement(result: ClaimResult) -> str:
+def disagreement(v: ClaimVerdict) -> str:
     """The plain sentence for a failed claim: what the source says, what the physics gives, and why."""
-    claim = result.claim
-    said = f"“{claim.quote}”" if claim.quote else result.statement
-    sentence = (f"{claim.source} says {said}" + (f" ({result.statement})" if claim.quote else "")
-                + f"; the computed physics gives {result.computed or 'otherwise'}")
-    detail = result.reason
-    if not math.isnan(result.fraction_outside) and claim.type == "series":
-        detail = f"{h.share(result.fraction_outside)} of the points lie outside the tolerance tube; {detail}"
-    why = claim.note or "the claims file records no explanation yet; the cause is not known"
+    said = f"“{v.quote}”" if v.quote else v.statement
+    sentence = (f"{v.source} says {said}" + (f" ({v.statement})" if v.quote else "")
+                + f"; the computed physics gives {v.computed or 'otherwise'}")
+    detail = v.reason
+    if not math.isnan(v.fraction_outside) and v.type == "series":
+        detail = f"{h.share(v.fraction_outside)} of the points lie outside the tolerance tube; {detail}"
+    why = v.note or "the claims file records no explanation yet; the cause is not known"
     return f"{sentence} ({detail}). Why: {why}"
 
 
@@ -101,17 +83,16 @@ def _claim_figures(results: StudyResults, claim_results: list[ClaimResult]) -> d
     return figures
 
 
-def verdict_rows(results: list[ClaimResult], study_link: str | None = None) -> list[str]:
+def verdict_rows(study: str, verdicts: list[ClaimVerdict], study_link: str | None = None) -> list[str]:
     """Rows of the verdict table (shared with the index, which adds the study column)."""
     rows = []
-    for r in results:
-        c = r.claim
-        cells = [h.td(h.link(study_link, r.study), raw=True)] if study_link is not None else []
-        cells += [h.td(c.id), h.td(c.type), h.td(c.source), h.td(r.statement + (f" — “{c.quote}”" if c.quote else "")),
-                  h.td(r.computed), h.verdict_cell(r.verdict),
-                  h.td(f"{h.number(r.worst_deviation)} {r.deviation_unit}".strip(), "num"),
-                  h.td(h.share(r.fraction_outside), "num"), h.td(r.reason)]
-        rows.append(h.tr(cells, data_study=r.study, data_claim=c.id, data_verdict=str(r.verdict)))
+    for v in verdicts:
+        cells = [h.td(h.link(study_link, study), raw=True)] if study_link is not None else []
+        cells += [h.td(v.claim), h.td(v.type), h.td(v.source), h.td(v.statement + (f" — “{v.quote}”" if v.quote else "")),
+                  h.td(v.computed), h.verdict_cell(v.verdict),
+                  h.td(f"{h.number(v.worst_deviation)} {v.deviation_unit}".strip(), "num"),
+                  h.td(h.share(v.fraction_outside), "num"), h.td(v.reason)]
+        rows.append(h.tr(cells, data_study=study, data_claim=v.claim, data_verdict=str(v.verdict)))
     return rows
 
 
@@ -119,10 +100,10 @@ VERDICT_HEADERS = ["claim", "type", "source", "claimed", "computed", "verdict", 
                    "share outside", "reason"]
 
 
-def _render(results: StudyResults, report: StudyReport, figures: dict[str, Path], index_href: str | None) -> str:
-    parts = [f"<h1>{h.esc(report.title or report.name)}</h1>"]
+def _render(results: StudyResults, report: StudyVerdicts, figures: dict[str, Path], index_href: str | None) -> str:
+    parts = [f"<h1>{h.esc(report.title or report.study)}</h1>"]
     nav = f"{h.link(index_href, 'all studies')} · " if index_href else ""
-    parts.append(f'<p class="muted">{nav}study <code>{h.esc(report.name)}</code>, kind <code>{h.esc(report.kind)}</code>'
+    parts.append(f'<p class="muted">{nav}study <code>{h.esc(report.study)}</code>, kind <code>{h.esc(report.kind)}</code>'
                  f", source: {h.esc(report.source or 'not stated')}; {report.ok} of {report.cases} cases ok.</p>")
     parts.append(_verdict_section(report))
     parts.append(_figure_section(results, report, figures))
@@ -132,7 +113,7 @@ def _render(results: StudyResults, report: StudyReport, figures: dict[str, Path]
     return "\n".join(parts)
 
 
-def _verdict_section(report: StudyReport) -> str:
+def _verdict_section(report: StudyVerdicts) -> str:
     out = ["<h2>Comparison with the reference</h2>"]
     if not report.reference:
         out.append("<p>The study names no reference claims file (<code>reference:</code>), so nothing is compared.</p>")
@@ -142,23 +123,23 @@ def _verdict_section(report: StudyReport) -> str:
                    f"{h.esc(report.error)}</p>")
         return "\n".join(out)
     counts = ", ".join(f"{report.count(v)} {v}" for v in Verdict)
-    out.append(f"<p>{len(report.results)} claims from <code>{h.esc(report.reference)}</code>: {counts}.</p>")
-    out.append(h.table(VERDICT_HEADERS, verdict_rows(report.results), 'id="verdicts"'))
-    fails = [r for r in report.results if r.verdict is Verdict.FAIL]
+    out.append(f"<p>{len(report.claims)} claims from <code>{h.esc(report.reference)}</code>: {counts}.</p>")
+    out.append(h.table(VERDICT_HEADERS, verdict_rows(report.study, report.claims), 'id="verdicts"'))
+    fails = [v for v in report.claims if v.verdict is Verdict.FAIL]
     if fails:
         out.append("<h2>Where the source disagrees with the computed physics</h2>")
-        out += [f'<p class="finding"><b>{h.esc(r.claim.id)}</b>: {h.esc(disagreement(r))}</p>' for r in fails]
-    unjudged = [r for r in report.results if r.verdict is Verdict.NOT_COMPARABLE]
+        out += [f'<p class="finding"><b>{h.esc(v.claim)}</b>: {h.esc(disagreement(v))}</p>' for v in fails]
+    unjudged = [v for v in report.claims if v.verdict is Verdict.NOT_COMPARABLE]
     if unjudged:
         out.append("<h2>Claims that could not be judged</h2><ul>")
-        out += [f"<li><b>{h.esc(r.claim.id)}</b> ({h.esc(r.claim.source)}): {h.esc(r.reason)}"
-                + (f" <span class='muted'>Note: {h.esc(r.claim.note)}</span>" if r.claim.note else "") + "</li>"
-                for r in unjudged]
+        out += [f"<li><b>{h.esc(v.claim)}</b> ({h.esc(v.source)}): {h.esc(v.reason)}"
+                + (f" <span class='muted'>Note: {h.esc(v.note)}</span>" if v.note else "") + "</li>"
+                for v in unjudged]
         out.append("</ul>")
     return "\n".join(out)
 
 
-def _figure_section(results: StudyResults, report: StudyReport, figures: dict[str, Path]) -> str:
+def _figure_section(results: StudyResults, report: StudyVerdicts, figures: dict[str, Path]) -> str:
     own = sorted(p for p in results.store.plots_dir.glob("*.png") if not p.name.startswith(FIGURE_PREFIX))
     out = ["<h2>Figures</h2>"]
     error = results.dir / "plot_error.json"
@@ -167,7 +148,7 @@ def _figure_section(results: StudyResults, report: StudyReport, figures: dict[st
     if not own and not figures:
         return "\n".join(out + ["<p>No figures were drawn for this study.</p>"])
     out += [h.figure(p.relative_to(results.dir).as_posix(), p.stem.replace("_", " ")) for p in own]
-    by_id = {r.claim.id: r for r in report.results}
+    by_id = {v.claim: v for v in report.claims}
     for key, path in figures.items():
         caption = (SCALAR_CAPTION if key == "" else
                    f"{key}: reference, tolerance tube and computed result ({by_id[key].verdict})")

@@ -14,10 +14,10 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError, model_validator
 
-from .study.errors import Problem, StudyError
-from .study.yaml_source import line_of, load_yaml
+from ..study.errors import Problem, StudyError
+from ..study.yaml_source import line_of, load_yaml
 
-from .paths import REFERENCE_DIR  # noqa: E402  (re-exported)
+from ..paths import REFERENCE_DIR  # re-exported
 
 
 class _Claim(BaseModel):

@@ -1,0 +1,146 @@
+"""Qualitative claims: the source's word or value against the software's own classification column.
+
+How a column is read (strings word for word or by the vocabulary's rules, numbers and
+bools through the vocabulary) is described in ``runner.reference.evaluate``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping
+
+import numpy as np
+import pandas as pd
+
+from ..compare.verdict import Verdict
+from ..compare.vocabulary import ClaimError, ClaimKind, Evidence, WordClaim, compare_claim, parse_claim
+from .claim_results import CaseVerdict, fmt_value
+from .study_results import StudyResults, cell_value
+
+
+def judge_qualitative(results: StudyResults, claim: Any, row: pd.Series, label: str, _: Any) -> CaseVerdict:
+    case = int(row["case"])
+    column = results.column(claim.quantity)
+    if column is None:
+        return CaseVerdict(case, label, Verdict.NOT_COMPARABLE, "", reason=results.no_column(claim.quantity))
+    value = cell_value(row, column)
+    verdict, found, reason = classify_against(claim.expected, value, row.to_dict(), column)
+    return CaseVerdict(case, label, verdict, found, reason=reason)
+
+
+def classify_against(expected: Any, value: Any, row: Mapping[str, Any] | None = None, column: str = ""
+                     ) -> tuple[Verdict, str, str]:
+    """Does the software's classification ``value`` (one manifest cell of ``column``) agree with ``expected``?"""
+    row = row if row is not None else {}
+    if isinstance(value, (np.generic,)):
+        value = value.item()
+    if isinstance(value, bool) and isinstance(expected, str) and column:
+        expected = _named_flag(expected, column)
+    if isinstance(expected, bool) or isinstance(expected, (int, float)):
+        if value is None:
+            return Verdict.NOT_COMPARABLE, "no value", "the software has no value for this case"
+        if isinstance(value, str):
+            same = value.strip().lower() == str(expected).lower()
+        elif isinstance(expected, bool):
+            same = bool(value) == expected
+        else:
+            same = math.isclose(float(value), float(expected), rel_tol=1e-9, abs_tol=0.0)
+        return Verdict.PASS if same else Verdict.FAIL, fmt_value(value), ""
+    words = _parse(str(expected))
+    if isinstance(value, str):
+        said = _parse(value)
+        if words is not None and said is not None:
+            evidence = _evidence_of_word(said, row)
+            if evidence is not None:  # judged by the vocabulary's rules, with the row's max_period and chaos verdict
+                judged = compare_claim(words, evidence)
+                return judged.verdict, value, judged.reason
+            same = (words.kind, words.period) == (said.kind, said.period)
+        else:
+            same = " ".join(value.lower().replace("-", " ").split()) == " ".join(
+                str(expected).lower().replace("-", " ").split())
+        return Verdict.PASS if same else Verdict.FAIL, value, ""
+    if words is None:
+        if value is None:
+            return Verdict.NOT_COMPARABLE, "no value", "the software has no value for this case"
+        return (Verdict.NOT_COMPARABLE, fmt_value(value),
+                f"{expected!r} is a word, the column holds {type(value).__name__} values")
+    evidence = _evidence(words, value, row)
+    if evidence is None:
+        return Verdict.NOT_COMPARABLE, fmt_value(value), f"{expected!r} cannot be read from a value {value!r}"
+    judged = compare_claim(words, evidence)
+    return judged.verdict, judged.software or fmt_value(value), judged.reason
+
+
+def _named_flag(expected: str, column: str) -> str | bool:
+    """A word naming a bool column means True ("hardening" of column ``hardening``), "not <name>" False."""
+    words = " ".join(expected.lower().replace("_", " ").replace("-", " ").split())
+    name = column.rsplit(".", 1)[-1].lower().replace("_", " ")
+    if words == name:
+        return True
+    if words in (f"not {name}", f"no {name}", f"non {name}"):
+        return False
+    return expected
+
+
+def _parse(text: str) -> WordClaim | None:
+    try:
+        claim = parse_claim(text)
+    except ClaimError:
+        return None
+    return None if claim.kind in (ClaimKind.ORDER, ClaimKind.TREND) else claim
+
+
+def _evidence(words: WordClaim, value: Any, row: Mapping[str, Any]) -> Evidence | None:
+    """The vocabulary's evidence from a number or bool cell (see the module docstring)."""
+    if value is not None and not isinstance(value, (bool, int, float)):
+        return None
+    kind = words.kind
+    if kind in (ClaimKind.JUMP, ClaimKind.NO_JUMP):
+        if value is None:  # e.g. jump_up_frequency NaN: no jump found
+            return Evidence(jump=False)
+        return Evidence(jump=bool(value) if isinstance(value, bool) else math.isfinite(float(value)))
+    if kind in (ClaimKind.CHAOTIC, ClaimKind.NOT_CHAOTIC):
+        if value is None:
+            return Evidence()
+        return Evidence(chaotic=bool(value) if isinstance(value, bool) else float(value) > 0)
+    # period, periodic, not periodic
+    if isinstance(value, bool):
+        return None
+    period = int(value) if value is not None and float(value) >= 1 and float(value).is_integer() else None
+    # search limit not recorded: a missing period reads "not periodic"
+    return Evidence(period=period, max_period=_max_period(row, words.period or 1), chaotic=_chaotic(row))
+
+
+def _evidence_of_word(said: WordClaim, row: Mapping[str, Any]) -> Evidence | None:
+    """Evidence from the software's own word ("period-2", "chaotic", "not periodic") and its row."""
+    unknown_limit = 10**9  # "not periodic" with no recorded search limit: no period claim is out of reach
+    if said.kind is ClaimKind.PERIOD:
+        return Evidence(period=said.period, max_period=_max_period(row, said.period), chaotic=_chaotic(row))
+    if said.kind is ClaimKind.NOT_PERIODIC:
+        return Evidence(period=None, max_period=_max_period(row, unknown_limit), chaotic=_chaotic(row))
+    if said.kind is ClaimKind.CHAOTIC:
+        return Evidence(period=None, max_period=_max_period(row, unknown_limit), chaotic=True)
+    if said.kind is ClaimKind.NOT_CHAOTIC:
+        return Evidence(chaotic=False)
+    if said.kind in (ClaimKind.JUMP, ClaimKind.NO_JUMP):
+        return Evidence(jump=said.kind is ClaimKind.JUMP)
+    return None  # "periodic" without a period: compared as words
+
+
+def _max_period(row: Mapping[str, Any], default: int) -> int:
+    value = row.get("max_period")
+    if value is None or isinstance(value, bool) or not np.isfinite(float(value)):
+        return int(default)
+    return int(value)
+
+
+def _chaotic(row: Mapping[str, Any]) -> bool | None:
+    """The row's chaos verdict: ``chaotic`` True, or False when the Lyapunov estimate converged; else unknown."""
+    chaotic = row.get("chaotic")
+    if not isinstance(chaotic, (bool, np.bool_)):
+        return None
+    converged = row.get("lyapunov_converged")
+    if not chaotic and isinstance(converged, (bool, np.bool_)) and not converged:
+        return None  # an unconverged estimate says nothing
+    return bool(chaotic)
+
