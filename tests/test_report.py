@@ -8,15 +8,18 @@ its note in a plain sentence.
 
 from __future__ import annotations
 
+import json
 import math
+import shutil
 from html.parser import HTMLParser
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from runner.cli import main
 from html_tables import index_studies, index_verdicts
+from runner.cli import main
+from runner.report import write_index
 
 STUDY = """
 name: linear_oscillator
@@ -175,3 +178,72 @@ def test_report_with_an_invalid_claims_file_shows_the_error_and_exits_2(run, tmp
     parse(page)
     assert "could not be used" in page.read_text() and "another_study" in page.read_text()
     assert index_verdicts(page) == []
+
+
+def _strict_json(path: Path) -> dict:
+    def no_constant(name):
+        raise AssertionError(f"{path} holds {name}, which is not JSON")
+
+    return json.loads(path.read_text(encoding="utf-8"), parse_constant=no_constant)
+
+
+def _reported(run) -> Path:
+    """The fixture's results with reports from the right claims (another test rewrites them with broken ones)."""
+    out, ref = run
+    assert main(["report", str(out), "--reference", str(ref)]) == 0
+    return out
+
+
+def test_verdicts_json_states_every_claim_with_its_deviation_and_unit(run):
+    out = _reported(run)
+    data = _strict_json(out / "linear_oscillator" / "verdicts.json")
+    assert (data["study"], data["kind"], data["reference"], data["cases"], data["ok"], data["error"]) == (
+        "linear_oscillator", "free_vibration", "claims.yaml", 3, 3, "")
+    claims = {c["claim"]: c for c in data["claims"]}
+    assert {k: c["verdict"] for k, c in claims.items()} == EXPECTED
+    wrong = claims["thesis_period"]
+    # the undamped period is pi (omega = sqrt(a / I) = 2), measured to the period_pi claim's rtol 1e-4
+    assert wrong["worst_deviation"] == pytest.approx(math.pi - 2.5, abs=1e-4 * math.pi)
+    assert wrong["deviation_unit"] == "s"
+    assert wrong["statement"] == "period_mean = 2.5 s (rtol 0.02)"
+    assert wrong["quote"] == "the period is 2.5 s" and wrong["note"] == "the source writes T0 where T0^2 belongs"
+    assert claims["not_computed"]["worst_deviation"] is None  # NaN is written as null
+    assert "amplitude_up" in claims["not_computed"]["reason"]
+
+
+def test_the_index_is_drawn_from_the_verdicts_files(run, tmp_path):
+    out = _reported(run)
+    copy = tmp_path / "results"
+    shutil.copytree(out, copy)
+    path = copy / "linear_oscillator" / "verdicts.json"
+    data = json.loads(path.read_text())
+    for claim in data["claims"]:
+        if claim["claim"] == "period_pi":
+            claim["verdict"] = "fail"  # a verdict the claims would not give: only the file can say it
+    path.write_text(json.dumps(data))
+    index = write_index(copy, [copy / "linear_oscillator"])
+    assert {v.claim: v.verdict for v in index_verdicts(index)} == {**EXPECTED, "period_pi": "fail"}
+    (copy / "linear_oscillator" / "verdicts.json").unlink()
+    index = write_index(copy, [copy / "linear_oscillator"])
+    assert index_verdicts(index) == [] and "no readable verdicts.json" in index.read_text()
+
+
+def test_diff_compares_the_verdicts_when_both_folders_have_them(run, tmp_path, capsys):
+    out = tmp_path / "results"
+    shutil.copytree(_reported(run), out)
+    baseline = tmp_path / "baseline"
+    shutil.copytree(out, baseline)
+    capsys.readouterr()
+    assert main(["diff", str(out), str(baseline), "--report", str(tmp_path / "same.md")]) == 0
+    assert f"{len(EXPECTED)} claim verdicts" in capsys.readouterr().out
+    path = baseline / "linear_oscillator" / "verdicts.json"
+    data = json.loads(path.read_text())
+    data["claims"] = [dict(c, verdict="pass") if c["claim"] == "thesis_period" else c for c in data["claims"]]
+    path.write_text(json.dumps(data))
+    assert main(["diff", str(out), str(baseline), "--report", str(tmp_path / "changed.md")]) == 1
+    printed = capsys.readouterr().out
+    assert "thesis_period" in printed and "pass in the baseline, fail now" in printed
+    data["claims"] = [c for c in data["claims"] if c["claim"] != "thesis_period"]
+    path.write_text(json.dumps(data))
+    assert main(["diff", str(out), str(baseline), "--report", str(tmp_path / "gone.md")]) == 2
+    assert "no verdict in the baseline" in capsys.readouterr().out

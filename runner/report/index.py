@@ -40,7 +40,7 @@ def write_index(root: Path, folders: list[Path]) -> Path:
     for folder, s in studies:
         href = f"{folder.name}/{REPORT_NAME}"
         if not s.reference:
-            claims = "no reference"
+            claims = s.error or "no reference"  # an error without a claims file: the report or its file failed
         elif s.error:
             claims = f"claims file invalid: {s.error}"
         else:
