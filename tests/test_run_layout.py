@@ -135,3 +135,18 @@ def test_console_script_runs_and_help_works(write_study, tmp_path):
     for command in ("run", "validate", "schema"):
         helped = subprocess.run([sys.executable, "-m", "runner.cli", command, "--help"], capture_output=True, text=True)
         assert helped.returncode == 0 and "usage:" in helped.stdout
+
+
+def test_manifest_fixed_columns_are_the_committed_format():
+    """CaseRecord's fixed columns are the ones (and the order) every committed baseline manifest starts with."""
+    from pathlib import Path
+
+    from runner.execution.records import MANIFEST_COLUMNS, VOLATILE_COLUMNS
+
+    fixed = ["case", "status", "error", "wall_time_s", "cached", "key"]
+    assert list(MANIFEST_COLUMNS) == fixed
+    assert set(VOLATILE_COLUMNS) == {"wall_time_s", "cached", "key"}
+    manifests = sorted((Path(__file__).resolve().parent.parent / "results" / "baseline").glob("*/cases.parquet"))
+    assert manifests
+    for path in manifests:
+        assert pq.read_schema(path).names[:len(fixed)] == fixed, path
