@@ -39,7 +39,7 @@ class ClaimVerdict:
     note: str = ""  # why the claim may not hold (from the claims file)
 
     @classmethod
-    def of(cls, result: ClaimResult) -> "ClaimVerdict":
+    def of(cls, result: ClaimResult) -> ClaimVerdict:
         c = result.claim
         return cls(c.id, c.type, c.source, result.statement, result.verdict, result.computed,
                    float(result.worst_deviation), result.deviation_unit, float(result.fraction_outside),
@@ -53,7 +53,7 @@ class ClaimVerdict:
         return out
 
     @classmethod
-    def from_json(cls, data: dict[str, Any]) -> "ClaimVerdict":
+    def from_json(cls, data: dict[str, Any]) -> ClaimVerdict:
         known = {f.name for f in fields(cls)}
         values = {k: v for k, v in data.items() if k in known}
         values["verdict"] = Verdict(values["verdict"])
@@ -89,7 +89,7 @@ class StudyVerdicts:
         return path
 
     @classmethod
-    def read(cls, study_dir: Path) -> "StudyVerdicts":
+    def read(cls, study_dir: Path) -> StudyVerdicts:
         """The verdicts of a study folder; ``FileNotFoundError`` when its report was never written."""
         data = json.loads((Path(study_dir) / VERDICTS_NAME).read_text(encoding="utf-8"))
         if data.get("format") != FORMAT:
