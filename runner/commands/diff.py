@@ -12,8 +12,8 @@ def register(sub) -> None:
                                     "2 cannot compare)",
                        description="Compare every study of RESULTS with the same study of BASELINE, case by case "
                                    "and column by column: time series by a tolerance tube, numbers by "
-                                   "|a - b| <= atol + rtol |b|, everything else exactly; timings and provenance are "
-                                   "ignored. Prints the differences and writes a markdown diff report. Exit 0 when "
+                                   "|a - b| <= atol + rtol |b|, everything else exactly, and each claim's verdict where "
+                                   "both have a verdicts.json; timings and provenance are ignored. Prints the differences and writes a markdown diff report. Exit 0 when "
                                    "the same, 1 when some value differs (regression), 2 when the folders cannot be "
                                    "compared (missing folder, different studies, missing cases, new columns).")
     p.add_argument("results", type=Path, metavar="RESULTS", help="results folder (e.g. a fresh run)")

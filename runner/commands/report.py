@@ -9,8 +9,8 @@ def register(sub) -> None:
     from ..paths import REFERENCE_DIR
 
     p = sub.add_parser("report", help="regenerate the HTML reports from stored results (nothing is run)",
-                       description="Write report.html for every study folder under DIR and DIR/index.html over "
-                                   "them, comparing the stored results with the reference claims the studies name. "
+                       description="Write report.html and verdicts.json for every study folder under DIR and "
+                                   "DIR/index.html over them, comparing the stored results with the reference claims the studies name. "
                                    "DIR may also be one study folder (only its report is written). Exit 2 when DIR "
                                    "holds no stored study or a claims file is invalid (the reports are written "
                                    "all the same, with the error).")

@@ -12,8 +12,8 @@ def register(sub) -> None:
     p = sub.add_parser("run", help="run study files into Parquet results, plots and reports",
                        description="Run study files (or every *.yaml under folders). All files, and the reference "
                                    "claims files they name, are validated first; an invalid file stops everything "
-                                   "before anything is written (exit 2). Then each study's report.html and the "
-                                   "index.html of the results folder are written. Exit 0 when every case "
+                                   "before anything is written (exit 2). Then each study's report.html and "
+                                   "verdicts.json and the index.html of the results folder are written. Exit 0 when every case "
                                    "succeeded, 1 when some case failed (a failed reference claim is a finding "
                                    "shown in the report, not an error).")
     p.add_argument("targets", nargs="+", type=Path, metavar="STUDY.yaml|DIR", help="study files or folders")
