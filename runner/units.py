@@ -3,12 +3,26 @@
 pint is used because it is the well-kept unit library for Python: it parses compound
 units ("N*mm*s/rad"), knows radians as dimensionless, and gives precise errors. It is
 imported lazily so that `cjoint --help` does not pay for it.
+
+pint evaluates its input as arithmetic, so ``"9**9**9 kg"`` would compute a number with
+hundreds of millions of digits. Before pint sees a string it is split here into a number
+and a unit expression of names, ``*``, ``/``, parentheses and small integer powers
+(``m^2``, ``s**-1``); anything else is refused. A value must start with its number:
+``kg*m^2`` alone is not read as 1 kg*m^2. The result must be a finite number.
 """
 
 from __future__ import annotations
 
+import math
+import re
 from functools import lru_cache
 from typing import Any
+
+MAX_UNIT_CHARS = 64
+MAX_POWER = 12
+
+_NUMBER = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)(?=[\sA-Za-z_(µμΩ°%]|$)\s*(.*?)\s*$", re.S)
+_TOKEN = re.compile(r"\s+|\*\*|\^|\*|/|\(|\)|[A-Za-z_µμΩ°%][A-Za-z0-9_µμΩ°]*|[-+]?\d+(?:\.\d+)?|.", re.S)
 
 
 class UnitError(ValueError):
@@ -28,6 +42,69 @@ def _dimensionality(unit: str):
     return _registry().parse_units(unit).dimensionality
 
 
+def _clip(text: str, limit: int = 60) -> str:
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def check_unit_expression(unit: str) -> None:
+    """Refuse unit text that is not names, * / ( ) and powers of at most MAX_POWER (bounded work for pint)."""
+    if len(unit) > MAX_UNIT_CHARS:
+        raise UnitError(f"unit of {len(unit)} characters (at most {MAX_UNIT_CHARS})")
+    tokens = [t for t in _TOKEN.findall(unit) if not t.isspace()]
+    previous = ""
+    for token in tokens:
+        if token[0].isdigit() or token[0] in "+-":
+            if previous in ("^", "**"):
+                if not re.fullmatch(r"[-+]?\d+", token) or abs(int(token)) > MAX_POWER:
+                    raise UnitError(f"unit power {token!r} in {_clip(unit)!r}: powers are whole numbers up to "
+                                    f"{MAX_POWER}")
+            elif token != "1":  # "1/s" is a unit; any other number inside a unit is arithmetic
+                raise UnitError(f"number {token!r} inside the unit {_clip(unit)!r}: write the number first, "
+                                "then the unit")
+        elif token in ("^", "**"):
+            if previous in ("^", "**", ""):
+                raise UnitError(f"misplaced power in the unit {_clip(unit)!r}")
+        elif not (token in ("*", "/", "(", ")") or re.fullmatch(r"[A-Za-z_µμΩ°%][A-Za-z0-9_µμΩ°]*", token)):
+            raise UnitError(f"unexpected {token!r} in the unit {_clip(unit)!r}")
+        previous = token
+    for i in range(len(tokens) - 3):  # a power of a power: m^2^3, m**2**3
+        if tokens[i] in ("^", "**") and tokens[i + 2] in ("^", "**"):
+            raise UnitError(f"repeated power in the unit {_clip(unit)!r}")
+
+
+def split_quantity(value: str) -> tuple[float, str]:
+    """'748.199 kg*mm^2' -> (748.199, 'kg*mm^2'); the number is required and must be finite."""
+    match = _NUMBER.match(value)
+    if not match:
+        raise UnitError(f"{_clip(value)!r} is not a number followed by a unit (e.g. '1.5 kg*m^2')")
+    magnitude = float(match.group(1))
+    if not math.isfinite(magnitude):
+        raise UnitError(f"{_clip(value)!r} is not a finite number")
+    unit = match.group(2)
+    check_unit_expression(unit)
+    return magnitude, unit
+
+
+def _quantity(value: str):
+    magnitude, unit = split_quantity(value)
+    ureg = _registry()
+    try:
+        units = ureg.parse_units(unit) if unit else ureg.dimensionless
+        return ureg.Quantity(magnitude, units)
+    except Exception as exc:  # pint raises several types for unparsable text
+        raise UnitError(f"cannot read {_clip(value)!r} as a quantity: {_clip(str(exc), 120)}") from None
+
+
+def _finite(number: Any, value: str) -> float:
+    try:
+        out = float(number)
+    except (TypeError, ValueError, OverflowError):
+        raise UnitError(f"{_clip(value)!r} is not a single number") from None
+    if not math.isfinite(out):
+        raise UnitError(f"{_clip(value)!r} is not a finite number in SI units")
+    return out
+
+
 def to_si(value: Any, unit: str) -> float:
     """Convert a number (already SI) or a "<number> <unit>" string to a float in the SI unit ``unit``.
 
@@ -37,33 +114,29 @@ def to_si(value: Any, unit: str) -> float:
     if isinstance(value, bool):
         raise UnitError(f"expected a number or a quantity string in {unit}, got {value!r}")
     if isinstance(value, (int, float)):
-        return float(value)
+        try:
+            out = float(value)
+        except OverflowError:
+            raise UnitError("number too large") from None
+        if not math.isfinite(out):
+            raise UnitError("not a finite number (inf and nan are not allowed)")
+        return out
     if not isinstance(value, str):
-        raise UnitError(f"expected a number or a quantity string in {unit}, got {value!r}")
-    try:  # YAML 1.1 reads "1e-3" as a string: a bare number is SI as it stands
-        return float(value)
-    except ValueError:
-        pass
-    ureg = _registry()
-    try:
-        q = ureg.Quantity(value.strip())
-    except Exception as exc:  # pint raises several types for unparsable text
-        raise UnitError(f"cannot read {value!r} as a quantity: {exc}") from None
+        raise UnitError(f"expected a number or a quantity string in {unit}, got {type(value).__name__}")
+    if _NUMBER.fullmatch(value) and not _NUMBER.fullmatch(value).group(2):  # YAML 1.1 reads "1e-3" as a string
+        return _finite(float(value), value)
+    q = _quantity(value)
     if not q.dimensionality == _dimensionality(unit):
-        raise UnitError(f"{value!r} is not a quantity in {unit} (dimension {q.dimensionality} "
+        raise UnitError(f"{_clip(value)!r} is not a quantity in {unit} (dimension {q.dimensionality} "
                         f"instead of {_dimensionality(unit)})")
-    magnitude = q.to(unit).magnitude
-    try:
-        return float(magnitude)
-    except (TypeError, ValueError):
-        raise UnitError(f"{value!r} is not a single number") from None
+    return _finite(q.to(unit).magnitude, value)
 
 
 def si_unit_of(value: str) -> tuple[float, str]:
     """Split a quantity string into its SI base magnitude and base-unit string (for sweep ranges)."""
-    ureg = _registry()
+    q = _quantity(value)
     try:
-        q = ureg.Quantity(value.strip()).to_base_units()
+        q = q.to_base_units()
     except Exception as exc:
-        raise UnitError(f"cannot read {value!r} as a quantity: {exc}") from None
-    return float(q.magnitude), f"{q.units:~C}"
+        raise UnitError(f"cannot read {_clip(value)!r} as a quantity: {_clip(str(exc), 120)}") from None
+    return _finite(q.magnitude, value), f"{q.units:~C}"

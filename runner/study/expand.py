@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import itertools
+import math
 from typing import Any
 
 import numpy as np
@@ -30,6 +31,8 @@ def range_values(spec: RangeSpec) -> list[Any]:
         unit = this_unit
         bounds.append(value)
     start, stop = bounds
+    if not all(math.isfinite(b) for b in bounds):
+        raise ValueError("start and stop of a range must be finite numbers")
     if spec.spacing == "log":
         if start <= 0 or stop <= 0:
             raise ValueError("a log range needs start and stop > 0")
@@ -39,10 +42,31 @@ def range_values(spec: RangeSpec) -> list[Any]:
     return [float(p) if unit is None else f"{float(p)!r} {unit}" for p in points]
 
 
-def sweep_points(sweep: SweepSpec | None) -> list[dict[str, Any]]:
-    """One dict {dotted path: value} per case; a study without a sweep has one empty case."""
+def case_count(sweep: SweepSpec | None) -> int:
+    """How many cases the sweep expands to, from the sizes alone (nothing is built)."""
+    if sweep is None:
+        return 1
+    sizes = [len(v) if isinstance(v, list) else v.num for v in sweep.parameters.values()]
+    if sweep.mode == "zip":
+        return max(sizes) if len(set(sizes)) == 1 else 0  # unequal lengths are reported by sweep_points
+    return math.prod(sizes)
+
+
+def sweep_points(sweep: SweepSpec | None, max_cases: int | None = None) -> list[dict[str, Any]]:
+    """One dict {dotted path: value} per case; a study without a sweep has one empty case.
+
+    ``max_cases`` is checked from the sizes before any point is built: a grid of 1e9 cases is
+    refused at once, not after minutes and gigabytes.
+    """
     if sweep is None:
         return [{}]
+    count = case_count(sweep)
+    if max_cases is not None and count > max_cases:
+        sizes = [str(len(v) if isinstance(v, list) else v.num) for v in sweep.parameters.values()]
+        shown = " x ".join(sizes[:6]) + (f" x ... ({len(sizes)} parameters)" if len(sizes) > 6 else "")
+        amount = f"{count:.4g}" if count < 1e300 else "more than 1e300"
+        raise ValueError(f"the sweep expands to {amount} cases ({sweep.mode} of {shown}), more than the limit "
+                         f"of {max_cases:,}; raise it with --max-cases")
     names = list(sweep.parameters)
     columns = [v if isinstance(v, list) else range_values(v) for v in sweep.parameters.values()]
     if any(len(c) == 0 for c in columns):

@@ -12,12 +12,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import BaseModel, ValidationError
 
 from .errors import Problem, StudyError
 from .expand import apply_points, sweep_points
-from .yaml_source import line_of, load_yaml, load_yaml_text
+from .explain import MAX_PROBLEMS, clip, problems_of, shown_value
+from .limits import Limits, current
+from .yaml_source import line_of, load_value_text, load_yaml, load_yaml_text
 
 
 @dataclass
@@ -41,87 +42,70 @@ class Study:
         return self.spec.kind
 
 
-def _problems(exc: ValidationError, path: Path, lines: dict, prefix_loc: tuple = (),
-              context: str = "", point_lines: dict[str, int] | None = None) -> list[Problem]:
-    out = []
-    for err in exc.errors(include_url=False):
-        loc = tuple(x for x in err["loc"] if not (isinstance(x, str) and x in _kind_tags()))
-        dotted = ".".join(str(x) for x in loc)
-        line = None
-        if point_lines:
-            for swept, swept_line in point_lines.items():
-                if dotted == swept or dotted.startswith(swept + "."):
-                    line = swept_line
-        line = line or line_of(lines, prefix_loc + loc)
-        msg = err["msg"].removeprefix("Value error, ")
-        if err["type"] == "extra_forbidden":
-            msg = "unknown key (not part of the schema; check the spelling)"
-        elif err["type"] == "missing":
-            msg = "required field is missing"
-        if "input" in err and err["type"] not in ("missing", "extra_forbidden") and not isinstance(err["input"], (dict, list)):
-            msg += f" (got {err['input']!r})"
-        out.append(Problem(path, line, dotted, context + msg))
-    return out
-
-
-def _kind_tags() -> set[str]:
-    from ..kinds import KINDS
-
-    return set(KINDS)
-
-
 def parse_override(text: str) -> tuple[str, Any]:
-    """``key.path=value`` from the command line; the value is read as a YAML scalar (safely)."""
+    """``key.path=value`` from the command line; the value is read as YAML under the study-file limits.
+
+    Problems name the argument (``--set key=...``), not a study file."""
+    where = f"--set {clip(text)}"
     if "=" not in text:
-        raise StudyError([Problem("--set", None, text, "expected key.path=value")])
+        raise StudyError([Problem(where, None, "", "expected key.path=value")])
     key, value = text.split("=", 1)
     key = key.strip()
-    if not key or not all(p.isidentifier() for p in key.split(".")):
-        raise StudyError([Problem("--set", None, key, "expected a dotted key such as model.damping")])
-    try:
-        parsed = yaml.safe_load(value) if value.strip() else ""
-    except yaml.YAMLError:
-        parsed = value
-    return key, parsed
+    if not key or len(key) > 200 or not all(p.isidentifier() for p in key.split(".")):
+        raise StudyError([Problem(where, None, clip(key), "expected a dotted key such as model.damping")])
+    return key, load_value_text(value, where) if value.strip() else ""
 
 
-def load_study(path: Path, overrides: dict[str, Any] | None = None) -> Study:
+def load_study(path: Path, overrides: dict[str, Any] | None = None, limits: Limits | None = None) -> Study:
     """Read, validate and expand one study file; raises StudyError with every problem found."""
     from ..kinds import study_adapter
 
     path = Path(path)
     raw, lines = load_yaml(path)
-    return _validate(path, raw, lines, overrides or {}, study_adapter())
+    return _validate(path, raw, lines, overrides or {}, study_adapter(), limits or current())
 
 
-def load_study_text(text: str, overrides: dict[str, Any] | None = None, path: str = "<string>") -> Study:
+def load_study_text(text: str, overrides: dict[str, Any] | None = None, path: str = "<string>",
+                    limits: Limits | None = None) -> Study:
     from ..kinds import study_adapter
 
     raw, lines = load_yaml_text(text, path)
-    return _validate(Path(path), raw, lines, overrides or {}, study_adapter())
+    return _validate(Path(path), raw, lines, overrides or {}, study_adapter(), limits or current())
 
 
-def _validate(path: Path, raw: dict, lines: dict, overrides: dict[str, Any], adapter) -> Study:
+def _validate(path: Path, raw: dict, lines: dict, overrides: dict[str, Any], adapter, limits: Limits) -> Study:
+    try:
+        return _validate_cases(path, raw, lines, overrides, adapter, limits)
+    except (RecursionError, OverflowError, MemoryError) as exc:  # a last guard: the limits should prevent these
+        raise StudyError([Problem(path, None, "", f"cannot validate the study ({type(exc).__name__})")]) from None
+
+
+def _validate_cases(path: Path, raw: dict, lines: dict, overrides: dict[str, Any], adapter, limits: Limits) -> Study:
     data = apply_points(raw, overrides)
-    context = {"study_dir": str(path.parent)}  # file paths in a study are relative to it
+    # file paths in a study are relative to it; the step cap applies when a file is read (SimulationSpec)
+    context = {"study_dir": str(path.parent), "max_steps": limits.max_steps}
     try:
         spec = adapter.validate_python(data, context=context)
     except ValidationError as exc:
-        raise StudyError(_problems(exc, path, lines)) from None
+        raise StudyError(problems_of(exc, path, lines, data, overrides)) from None
     base = {k: v for k, v in data.items() if k != "sweep"}
     try:
-        points = sweep_points(spec.sweep)
+        points = sweep_points(spec.sweep, limits.max_cases)
     except ValueError as exc:
         raise StudyError([Problem(path, line_of(lines, ("sweep",)), "sweep", str(exc))]) from None
     point_lines = {key: line_of(lines, ("sweep", "parameters", key)) or 0 for key in (spec.sweep.parameters if spec.sweep else {})}
     cases, problems = [], []
     for index, point in enumerate(points):
+        case_data = apply_points(base, point)
         try:
-            cases.append(adapter.validate_python(apply_points(base, point), context=context))
+            cases.append(adapter.validate_python(case_data, context=context))
         except ValidationError as exc:
-            shown = ", ".join(f"{k}={v!r}" for k, v in point.items())
-            problems.extend(_problems(exc, path, lines, context=f"sweep case {index} ({shown}): ", point_lines=point_lines))
-            if len(problems) > 20:
+            shown = clip(", ".join(f"{k}={shown_value(v)}" for k, v in point.items()), 100)
+            problems.extend(problems_of(exc, path, lines, case_data, overrides,
+                                        context=f"sweep case {index} ({shown}): ", point_lines=point_lines))
+            if len(problems) >= MAX_PROBLEMS:
+                problems = problems[:MAX_PROBLEMS]
+                problems.append(Problem(path, None, "sweep", "... further sweep cases not checked"))
                 break
     if problems:
         raise StudyError(problems)
@@ -142,7 +126,8 @@ def find_study_files(target: Path) -> list[Path]:
     return [target]
 
 
-def load_studies(targets: list[Path], overrides: dict[str, Any] | None = None) -> list[Study]:
+def load_studies(targets: list[Path], overrides: dict[str, Any] | None = None,
+                 limits: Limits | None = None) -> list[Study]:
     """Validate every file first; any problem in any file stops everything (nothing is written)."""
     studies, problems = [], []
     for target in targets:
@@ -153,7 +138,7 @@ def load_studies(targets: list[Path], overrides: dict[str, Any] | None = None) -
             continue
         for file in files:
             try:
-                studies.append(load_study(file, overrides))
+                studies.append(load_study(file, overrides, limits))
             except StudyError as exc:
                 problems.extend(exc.problems)
     names: dict[str, Path] = {}

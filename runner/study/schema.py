@@ -10,15 +10,17 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
+from .limits import DEFAULT_TIME_LIMIT, known_backends, suggest
 from .quantities import Q
 
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}$"
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # allow_inf_nan=False: "nan" or "inf" in a float field is an error, not a value that runs "ok" or hangs
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 # --- torque laws -------------------------------------------------------------------------
@@ -100,17 +102,46 @@ class SimulationSpec(Strict):
     atol: float = Field(1e-12, gt=0)
     step: Annotated[float, Field(gt=0)] | None = Field(None, description="RK4 / FMU internal step [s]; default dt/10")
     theta_bound: float = Field(1e3, gt=0, description="|theta| beyond this [rad] counts as divergence")
-    backend: str = Field("native", description="native, or fmu (FMPy on the C FMU)")
-    time_limit: Annotated[float, Field(gt=0)] | None = Field(None, description="wall-clock limit per case [s]; past it the case fails")
+    backend: str = Field("native", description="native, fmu (FMPy on the C FMU) or fmu_py (FMPy on the pythonfmu FMU)")
+    time_limit: Annotated[float, Field(gt=0)] | None = Field(
+        None, description=f"wall-clock limit per case [s]; past it the case fails (default {DEFAULT_TIME_LIMIT:g} s)")
+
+    @field_validator("backend")
+    @classmethod
+    def _known_backend(cls, value: str) -> str:
+        names = known_backends(value)
+        if value not in names:
+            raise ValueError(f"unknown backend {value[:40]!r}{suggest(value, names)} (known: {', '.join(names)})")
+        return value
+
+    @property
+    def case_time_limit(self) -> float:
+        """The wall-clock limit a case runs under: the study's, else DEFAULT_TIME_LIMIT."""
+        return self.time_limit if self.time_limit is not None else DEFAULT_TIME_LIMIT
+
+    def internal_steps(self) -> float | None:
+        """Fixed steps the integration takes (RK4 and the FMU backends step at ``step``, default dt/10);
+        None for the adaptive solvers, whose work is bounded by the time limit."""
+        if self.method != "rk4" and self.backend == "native":
+            return None
+        step = self.step if self.step is not None else self.dt / 10.0
+        return (self.t_end - self.t_start) / step
 
     @model_validator(mode="after")
-    def _grid(self):
+    def _grid(self, info: ValidationInfo):
         if self.t_end <= self.t_start:
             raise ValueError("t_end must be after t_start")
         if self.dt > self.t_end - self.t_start:
             raise ValueError("dt is longer than the simulated span")
         if (self.t_end - self.t_start) / self.dt > 5e6:
             raise ValueError("more than 5 million output points; raise dt")
+        # The step cap is checked when a study file is read (the loader passes its limits as context); a
+        # case re-validated in a worker was accepted then, possibly under a raised --max-steps.
+        max_steps = (info.context or {}).get("max_steps")
+        steps = self.internal_steps()
+        if max_steps is not None and steps is not None and steps > max_steps:
+            raise ValueError(f"{steps:.3g} integration steps (span / step) is more than the limit of {max_steps:.3g}; "
+                             "raise step or dt, or the limit with --max-steps")
         return self
 
 

@@ -1,11 +1,19 @@
-"""Safe YAML loading that remembers the line of every key, for error messages.
+"""Safe, bounded YAML loading that remembers the line of every key, for error messages.
 
 Only PyYAML's SafeLoader node composer is used (no Python tags, no eval): the node tree
-is walked into plain dicts and lists while recording the line of each path.
+is walked into plain dicts and lists while recording the line of each path. A study file
+is a few kilobytes written by a person, so everything past generous limits is refused with
+the file and line before it can cost time or memory: the file size, the length of one
+value, the nesting depth, the number of values after YAML aliases are expanded (the
+"billion laughs" file), tags other than YAML's plain types, bytes that are not UTF-8 and
+control characters. Numbers must be finite.
 """
 
 from __future__ import annotations
 
+import math
+import re
+import stat
 from pathlib import Path
 from typing import Any
 
@@ -15,62 +23,225 @@ from .errors import Problem, StudyError
 
 PathKey = tuple[Any, ...]
 
+MAX_FILE_BYTES = 1 << 20  # 1 MiB: the shipped studies are under 4 kB
+MAX_SCALAR_CHARS = 10_000  # one value (a name, a note, a unit string)
+MAX_DEPTH = 64  # nested mappings / lists
+MAX_NODES = 200_000  # values after aliases are expanded
+MAX_INT = 2**63  # integers beyond this are refused (they overflow floats and C integers)
 
-def _construct(node: yaml.Node, path: PathKey, lines: dict[PathKey, int], file: Path) -> Any:
-    lines.setdefault(path, node.start_mark.line + 1)
-    if isinstance(node, yaml.MappingNode):
+_CORE = "tag:yaml.org,2002:"
+ALLOWED_TAGS = {_CORE + t for t in ("str", "int", "float", "bool", "null", "map", "seq", "timestamp")}
+_MERGE = _CORE + "merge"
+
+# Characters YAML forbids (C0/C1 controls other than tab/newline/CR, DEL, NUL) plus the bidirectional
+# overrides that make text read differently from what it is ("Trojan source").
+_BAD_CHARS = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\x7f-\x84\x86-\x9f\u202a-\u202e\u2066-\u2069\ufffe\uffff]")
+
+
+def _fail(file, line: int | None, field: str, message: str) -> StudyError:
+    return StudyError([Problem(file, line, field, message)])
+
+
+class _BoundedLoader(yaml.SafeLoader):
+    """SafeLoader whose composer refuses nesting deeper than MAX_DEPTH (PyYAML composes recursively)."""
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self._depth = 0
+
+    def compose_node(self, parent, index):
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                mark = self.peek_event().start_mark
+                raise _TooDeep(mark.line + 1)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+
+class _TooDeep(Exception):
+    def __init__(self, line: int):
+        self.line = line
+
+
+class _Builder:
+    """Walk a composed node tree into plain Python values, counting every value built."""
+
+    def __init__(self, file):
+        self.file = file
+        self.nodes = 0
+
+    def build(self, node: yaml.Node, path: PathKey, lines: dict[PathKey, int] | None, depth: int = 0) -> Any:
+        line = node.start_mark.line + 1
+        self.nodes += 1
+        if self.nodes > MAX_NODES:
+            raise _fail(self.file, line, _dotted(path), f"more than {MAX_NODES:,} values (YAML aliases expanding "
+                                                        "into a huge document?)")
+        if depth > MAX_DEPTH:  # aliases can nest deeper than the text (an alias to its own ancestor)
+            raise _fail(self.file, line, _dotted(path), f"nested deeper than {MAX_DEPTH} levels")
+        if node.tag not in ALLOWED_TAGS:
+            raise _fail(self.file, line, _dotted(path), f"unsupported YAML tag {_short(node.tag)!r} "
+                                                        "(study files are plain YAML: no tags)")
+        if lines is not None:
+            lines.setdefault(path, line)
+        if isinstance(node, yaml.MappingNode):
+            return self._mapping(node, path, lines, depth)
+        if isinstance(node, yaml.SequenceNode):
+            return [self.build(item, path + (i,), lines, depth + 1) for i, item in enumerate(node.value)]
+        return self._scalar(node, path)
+
+    def _mapping(self, node: yaml.MappingNode, path: PathKey, lines, depth: int) -> dict[str, Any]:
         out: dict[str, Any] = {}
+        merged: list[tuple[dict[str, Any], int]] = []
         for key_node, value_node in node.value:
-            key = _construct(key_node, path + ("<key>",), {}, file)
-            if not isinstance(key, (str, int, float)):
-                raise StudyError([Problem(file, key_node.start_mark.line + 1, ".".join(map(str, path)),
-                                          "mapping keys must be plain scalars")])
+            key_line = key_node.start_mark.line + 1
+            if key_node.tag == _MERGE:  # `<<: *defaults`: keys of the named mapping(s) not given here
+                sources = value_node.value if isinstance(value_node, yaml.SequenceNode) else [value_node]
+                for source in sources:
+                    value = self.build(source, path, None, depth + 1)
+                    if not isinstance(value, dict):
+                        raise _fail(self.file, key_line, _dotted(path), "'<<' must name a mapping (<<: *anchor)")
+                    merged.append((value, key_line))
+                continue
+            key = self.build(key_node, path + ("<key>",), None, depth + 1)
+            if not isinstance(key, (str, int, float)) or isinstance(key, bool):
+                raise _fail(self.file, key_line, _dotted(path), "mapping keys must be plain scalars")
             if key in out:
-                raise StudyError([Problem(file, key_node.start_mark.line + 1, ".".join(map(str, path + (key,))),
-                                          "duplicate key")])
-            lines[path + (key,)] = key_node.start_mark.line + 1
-            out[key] = _construct(value_node, path + (key,), lines, file)
+                raise _fail(self.file, key_line, _dotted(path + (key,)), "duplicate key")
+            if lines is not None:
+                lines[path + (key,)] = key_line
+            out[key] = self.build(value_node, path + (key,), lines, depth + 1)
+        for source, key_line in merged:
+            for key, value in source.items():
+                if key not in out:
+                    out[key] = value
+                    if lines is not None:
+                        lines.setdefault(path + (key,), key_line)
         return out
-    if isinstance(node, yaml.SequenceNode):
-        return [_construct(item, path + (i,), lines, file) for i, item in enumerate(node.value)]
-    # Scalars: let the safe constructor resolve int/float/bool/null/str exactly as safe_load would.
-    return _scalar(node)
+
+    def _scalar(self, node: yaml.ScalarNode, path: PathKey) -> Any:
+        line = node.start_mark.line + 1
+        if len(node.value) > MAX_SCALAR_CHARS:
+            raise _fail(self.file, line, _dotted(path), f"a value of {len(node.value):,} characters "
+                                                        f"(at most {MAX_SCALAR_CHARS:,})")
+        loader = yaml.SafeLoader("")
+        try:
+            value = loader.construct_object(node, deep=True)
+        except (yaml.YAMLError, ValueError, OverflowError) as exc:
+            problem = getattr(exc, "problem", None) or str(exc)
+            raise _fail(self.file, line, _dotted(path), f"cannot read the value: {_clip(problem)}") from None
+        finally:
+            loader.dispose()
+        if isinstance(value, float) and not math.isfinite(value):
+            raise _fail(self.file, line, _dotted(path), f"{_clip(node.value)!r} is not a finite number "
+                                                        "(inf and nan are not allowed)")
+        if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= MAX_INT:
+            raise _fail(self.file, line, _dotted(path), "integer out of range (at most 2**63)")
+        return value
 
 
-def _scalar(node: yaml.ScalarNode) -> Any:
-    loader = yaml.SafeLoader("")
+def _dotted(path: PathKey) -> str:
+    return ".".join(str(p) for p in path if p != "<key>")
+
+
+def _short(tag: str) -> str:
+    return "!!" + tag[len(_CORE):] if tag.startswith(_CORE) else tag
+
+
+def _clip(text: Any, limit: int = 80) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _line_of_offset(data: bytes | str, offset: int) -> int:
+    return data.count(b"\n" if isinstance(data, bytes) else "\n", 0, offset) + 1
+
+
+def read_study_bytes(path: Path) -> bytes:
+    """The bytes of a regular file of at most MAX_FILE_BYTES (a FIFO or /dev/zero would never end)."""
     try:
-        return loader.construct_object(node, deep=True)
-    finally:
-        loader.dispose()
+        info = path.stat()
+        if not stat.S_ISREG(info.st_mode):
+            raise _fail(path, None, "", "not a regular file")
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise _fail(path, None, "", f"cannot read file: {exc.strerror or exc}") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise _fail(path, None, "", f"file larger than {MAX_FILE_BYTES // 1024} KiB; a study file is a short "
+                                    "text file")
+    return data
+
+
+def decode_study(data: bytes, path: Path | str) -> str:
+    """UTF-8 text (a UTF-8 byte-order mark is allowed); anything else names the line of the first bad byte."""
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise _fail(path, 1, "", "the file is UTF-16 (or UTF-32) encoded; save it as UTF-8")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = _line_of_offset(data, exc.start)
+        raise _fail(path, line, "", f"byte 0x{data[exc.start]:02x} is not UTF-8; save the file as UTF-8") from None
+
+
+def check_characters(text: str, path: Path | str) -> None:
+    match = _BAD_CHARS.search(text)
+    if match:
+        line = _line_of_offset(text, match.start())
+        column = match.start() - (text.rfind("\n", 0, match.start()) + 1) + 1
+        raise _fail(path, line, "", f"control character U+{ord(match.group()):04X} at column {column} "
+                                    "(not allowed in a study file)")
 
 
 def load_yaml(path: Path) -> tuple[dict[str, Any], dict[PathKey, int]]:
     """Read a study file into a dict plus a map from key paths to line numbers."""
+    path = Path(path)
+    return load_yaml_text(decode_study(read_study_bytes(path), path), path)
+
+
+def _compose(text: str, path: Path | str) -> yaml.Node | None:
+    if len(text) > MAX_FILE_BYTES:
+        raise _fail(path, None, "", f"text longer than {MAX_FILE_BYTES // 1024} KiB")
+    check_characters(text, path)
+    loader = _BoundedLoader(text)
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise StudyError([Problem(path, None, "", f"cannot read file: {exc.strerror}")]) from None
-    return load_yaml_text(text, path)
+        return loader.get_single_node()
+    except _TooDeep as exc:
+        raise _fail(path, exc.line, "", f"nested deeper than {MAX_DEPTH} levels") from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+        line = mark.line + 1 if mark is not None else None
+        if isinstance(exc, yaml.reader.ReaderError):
+            line = _line_of_offset(text, exc.position)
+        raise _fail(path, line, "", f"not valid YAML: {_clip(getattr(exc, 'problem', None) or exc, 120)}") from None
+    finally:
+        loader.dispose()
 
 
 def load_yaml_text(text: str, path: Path | str = "<string>") -> tuple[dict[str, Any], dict[PathKey, int]]:
-    try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = mark.line + 1 if mark is not None else None
-        raise StudyError([Problem(path, line, "", f"not valid YAML: {getattr(exc, 'problem', exc)}")]) from None
+    node = _compose(text, path)
     if node is None:
-        raise StudyError([Problem(path, None, "", "the file is empty")])
+        raise _fail(path, None, "", "the file is empty (no YAML document)")
     lines: dict[PathKey, int] = {}
-    try:
-        data = _construct(node, (), lines, Path(path))
-    except yaml.YAMLError as exc:
-        raise StudyError([Problem(path, None, "", f"not valid YAML: {exc}")]) from None
+    data = _Builder(path).build(node, (), lines)
     if not isinstance(data, dict):
-        raise StudyError([Problem(path, 1, "", "a study file must be a mapping (key: value) at the top level")])
+        raise _fail(path, 1, "", "a study file must be a mapping (key: value) at the top level")
     return data, lines
+
+
+def load_value_text(text: str, where: str) -> Any:
+    """One value (a ``--set`` right-hand side) under the same limits; errors name ``where``."""
+    try:
+        node = _compose(text, where)
+    except StudyError as exc:
+        raise StudyError([Problem(where, None, "", p.message) for p in exc.problems]) from None
+    if node is None:
+        return None
+    try:
+        return _Builder(where).build(node, (), None)
+    except StudyError as exc:
+        raise StudyError([Problem(where, None, "", p.message) for p in exc.problems]) from None
 
 
 def line_of(lines: dict[PathKey, int], loc: tuple[Any, ...]) -> int | None:
