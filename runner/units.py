@@ -53,7 +53,7 @@ def check_unit_expression(unit: str) -> None:
     tokens = [t for t in _TOKEN.findall(unit) if not t.isspace()]
     previous = ""
     for token in tokens:
-        if token[0].isdigit() or token[0] in "+-":
+        if re.fullmatch(r"[-+]?\d+(?:\.\d+)?", token):
             if previous in ("^", "**"):
                 if not re.fullmatch(r"[-+]?\d+", token) or abs(int(token)) > MAX_POWER:
                     raise UnitError(f"unit power {token!r} in {_clip(unit)!r}: powers are whole numbers up to "

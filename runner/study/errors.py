@@ -17,7 +17,13 @@ class Problem:
 
     def __str__(self) -> str:
         where = f"{self.file}:{self.line}" if self.line else f"{self.file}"
-        return f"{where}: {self.field or '(top level)'}: {self.message}"
+        return f"{where}: {_clip(self.field, 80) or '(top level)'}: {_clip(self.message, 300)}"
+
+
+def _clip(text: object, limit: int) -> str:
+    """One line of at most ``limit`` characters: a message must never echo a huge input."""
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 class StudyError(Exception):

@@ -42,6 +42,25 @@ def range_values(spec: RangeSpec) -> list[Any]:
     return [float(p) if unit is None else f"{float(p)!r} {unit}" for p in points]
 
 
+class SweepError(ValueError):
+    """A problem with one swept parameter (``parameter`` names it, for the line in the file)."""
+
+    def __init__(self, parameter: str, message: str):
+        super().__init__(message)
+        self.parameter = parameter
+
+
+def _column(name: str, values: Any) -> list[Any]:
+    if isinstance(values, list):
+        if not values:
+            raise SweepError(name, "a swept parameter has no values")
+        return values
+    try:
+        return range_values(values)
+    except ValueError as exc:
+        raise SweepError(name, str(exc)) from None
+
+
 def case_count(sweep: SweepSpec | None) -> int:
     """How many cases the sweep expands to, from the sizes alone (nothing is built)."""
     if sweep is None:
@@ -68,9 +87,7 @@ def sweep_points(sweep: SweepSpec | None, max_cases: int | None = None) -> list[
         raise ValueError(f"the sweep expands to {amount} cases ({sweep.mode} of {shown}), more than the limit "
                          f"of {max_cases:,}; raise it with --max-cases")
     names = list(sweep.parameters)
-    columns = [v if isinstance(v, list) else range_values(v) for v in sweep.parameters.values()]
-    if any(len(c) == 0 for c in columns):
-        raise ValueError("a swept parameter has no values")
+    columns = [_column(name, v) for name, v in sweep.parameters.items()]
     if sweep.mode == "zip":
         lengths = {len(c) for c in columns}
         if len(lengths) != 1:

@@ -30,7 +30,7 @@ def shown_value(value: Any) -> str:
     return clip(repr(value))
 
 
-def clean_loc(loc: tuple, data: Any) -> tuple:
+def clean_loc(loc: tuple, data: Any, missing: bool = True) -> tuple:
     """Pydantic's location without union-member tags ('cable', 'float', 'function-before[...]'):
     walk the data and keep only the keys and indices that are there (and the last, missing one)."""
     out: list[Any] = []
@@ -43,7 +43,7 @@ def clean_loc(loc: tuple, data: Any) -> tuple:
         elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
             out.append(part)
             node = node[part]
-        elif last and isinstance(node, dict) and isinstance(part, str):
+        elif last and missing and isinstance(node, dict) and isinstance(part, str):
             out.append(part)  # a missing key
         # anything else is a union member's name: drop it
     return tuple(out)
@@ -112,7 +112,7 @@ def _message(err: dict, loc: tuple, data: Any) -> str:
     if kind == "literal_error":
         expected = [t.strip(" '") for t in str(ctx.get("expected", "")).replace(" or ", ",").split(",")]
         msg = clip(msg, 200) + suggest(err.get("input"), [e for e in expected if e])
-    if "input" in err and not isinstance(err["input"], (dict, list)):
+    if "input" in err and not isinstance(err["input"], (dict, list)) and clip(err["input"], 40) not in msg:
         msg += f" (got {shown_value(err['input'])})"
     return msg
 
@@ -121,16 +121,16 @@ def problems_of(exc: ValidationError, path: Path, lines: dict, data: Any, overri
                 context: str = "", point_lines: dict[str, int] | None = None) -> list[Problem]:
     """One Problem per error; at most MAX_PROBLEMS, then a count of the rest."""
     out: list[Problem] = []
-    errors = exc.errors(include_url=False)
+    errors = _without_other_branches(_without_implied_missing(exc.errors(include_url=False), data), data)
     for err in errors:
-        loc = clean_loc(tuple(err["loc"]), data)
+        loc = clean_loc(tuple(err["loc"]), data, err["type"] == "missing")
         if err["type"] in ("union_tag_invalid", "union_tag_not_found"):
             loc = loc + (str((err.get("ctx") or {}).get("discriminator", "")).strip("'"),)
         dotted = ".".join(str(x) for x in loc)
         line = None
-        if point_lines:
+        if point_lines:  # a sweep case's error is on the line of the swept value (or below its section)
             for swept, swept_line in point_lines.items():
-                if dotted == swept or dotted.startswith(swept + "."):
+                if dotted == swept or dotted.startswith(swept + ".") or swept.startswith(dotted + "."):
                     line = swept_line
         message = context + _message(err, loc, data)
         blamed = _override_of(dotted, overrides)
@@ -142,6 +142,35 @@ def problems_of(exc: ValidationError, path: Path, lines: dict, data: Any, overri
             out.append(Problem(path, None, "", f"... and {len(errors) - MAX_PROBLEMS} more problems"))
             break
     return out
+
+
+def _without_implied_missing(errors: list[dict], data: Any) -> list[dict]:
+    """Drop "field is missing" when an unknown key beside it is its misspelling (``simulaton``):
+    the unknown key's "did you mean 'simulation'?" says it all, on the right line."""
+    missing = {tuple(e["loc"]): e for e in errors if e["type"] == "missing"}
+    extra = [tuple(e["loc"]) for e in errors if e["type"] == "extra_forbidden"]
+    implied = set()
+    for loc in extra:
+        for mloc in missing:
+            if mloc[:-1] == loc[:-1] and isinstance(loc[-1], str) and suggest(loc[-1], [mloc[-1]]):
+                implied.add(mloc)
+    return [e for e in errors if tuple(e["loc"]) not in implied]
+
+
+_SHAPE_ERRORS = {"list_type", "dict_type", "model_type", "model_attributes_type"}
+
+
+def _without_other_branches(errors: list[dict], data: Any) -> list[dict]:
+    """Of a union (a sweep's list or range), keep the branch whose shape the value has: drop
+    "should be a valid list" when the same place also has errors inside a range, and so on."""
+    cleaned = [clean_loc(tuple(e["loc"]), data, e["type"] == "missing") for e in errors]
+    keep = []
+    for err, loc in zip(errors, cleaned):
+        branch = len(loc) < len(err["loc"])
+        deeper = any(len(other) > len(loc) and other[: len(loc)] == loc for other in cleaned)
+        if not (err["type"] in _SHAPE_ERRORS and branch and deeper):
+            keep.append(err)
+    return keep or errors
 
 
 def _override_of(dotted: str, overrides: dict[str, Any]) -> str | None:

@@ -15,7 +15,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from .errors import Problem, StudyError
-from .expand import apply_points, sweep_points
+from .expand import SweepError, apply_points, sweep_points
 from .explain import MAX_PROBLEMS, clip, problems_of, shown_value
 from .limits import Limits, current
 from .yaml_source import line_of, load_value_text, load_yaml, load_yaml_text
@@ -91,6 +91,9 @@ def _validate_cases(path: Path, raw: dict, lines: dict, overrides: dict[str, Any
     base = {k: v for k, v in data.items() if k != "sweep"}
     try:
         points = sweep_points(spec.sweep, limits.max_cases)
+    except SweepError as exc:
+        where = ("sweep", "parameters", exc.parameter)
+        raise StudyError([Problem(path, line_of(lines, where), ".".join(where), str(exc))]) from None
     except ValueError as exc:
         raise StudyError([Problem(path, line_of(lines, ("sweep",)), "sweep", str(exc))]) from None
     point_lines = {key: line_of(lines, ("sweep", "parameters", key)) or 0 for key in (spec.sweep.parameters if spec.sweep else {})}

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationInfo, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
 from .limits import DEFAULT_TIME_LIMIT, known_backends, suggest
 from .quantities import Q
@@ -159,22 +159,21 @@ class RangeSpec(Strict):
 SweepValues = Union[list[Any], RangeSpec]
 
 
+def _sweep_path(key: str) -> str:
+    parts = key.split(".")
+    if not all(p.isidentifier() for p in parts):
+        raise ValueError(f"{key[:60]!r} is not a dotted parameter path such as model.damping")
+    if parts[0] in ("name", "kind", "sweep"):
+        raise ValueError(f"{key!r} cannot be swept")
+    return key
+
+
 class SweepSpec(Strict):
     """Vary parameters given by dotted paths (``forcing.frequency``); grid = cartesian product."""
 
     mode: Literal["grid", "zip"] = "grid"
-    parameters: dict[str, SweepValues] = Field(min_length=1)
-
-    @field_validator("parameters")
-    @classmethod
-    def _paths(cls, value: dict[str, Any]) -> dict[str, Any]:
-        for key in value:
-            parts = key.split(".")
-            if not all(p.isidentifier() for p in parts):
-                raise ValueError(f"{key!r} is not a dotted parameter path such as model.damping")
-            if parts[0] in ("name", "kind", "sweep"):
-                raise ValueError(f"{key!r} cannot be swept")
-        return value
+    # the key is checked by its own validator so that an error names that key (and its line)
+    parameters: dict[Annotated[str, AfterValidator(_sweep_path)], SweepValues] = Field(min_length=1)
 
 
 class StudyBase(Strict):

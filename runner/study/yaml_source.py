@@ -26,7 +26,7 @@ PathKey = tuple[Any, ...]
 MAX_FILE_BYTES = 1 << 20  # 1 MiB: the shipped studies are under 4 kB
 MAX_SCALAR_CHARS = 10_000  # one value (a name, a note, a unit string)
 MAX_DEPTH = 64  # nested mappings / lists
-MAX_NODES = 200_000  # values after aliases are expanded
+MAX_NODES = 50_000  # values, in the text and after aliases are expanded
 MAX_INT = 2**63  # integers beyond this are refused (they overflow floats and C integers)
 
 _CORE = "tag:yaml.org,2002:"
@@ -42,27 +42,59 @@ def _fail(file, line: int | None, field: str, message: str) -> StudyError:
     return StudyError([Problem(file, line, field, message)])
 
 
-class _BoundedLoader(yaml.SafeLoader):
-    """SafeLoader whose composer refuses nesting deeper than MAX_DEPTH (PyYAML composes recursively)."""
+try:  # libyaml's event parser, when PyYAML was built with it: many times faster than the pure-Python one
+    from yaml.cyaml import CParser as _CParser
+except ImportError:  # pragma: no cover
+    _CParser = None
 
-    def __init__(self, stream):
-        super().__init__(stream)
+
+class _BoundedComposer(yaml.composer.Composer, yaml.resolver.Resolver):
+    """PyYAML's (recursive, pure-Python) composer on top of an event parser, refusing nesting deeper
+    than MAX_DEPTH and more than MAX_NODES nodes while the events arrive (before the text is all read)."""
+
+    def __init__(self):
+        yaml.composer.Composer.__init__(self)
+        yaml.resolver.Resolver.__init__(self)
         self._depth = 0
+        self._nodes = 0
 
     def compose_node(self, parent, index):
         self._depth += 1
+        self._nodes += 1
         try:
             if self._depth > MAX_DEPTH:
-                mark = self.peek_event().start_mark
-                raise _TooDeep(mark.line + 1)
+                raise _Refused(self.peek_event().start_mark.line + 1, f"nested deeper than {MAX_DEPTH} levels")
+            if self._nodes > MAX_NODES:
+                raise _Refused(self.peek_event().start_mark.line + 1, f"more than {MAX_NODES:,} values")
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1
 
 
-class _TooDeep(Exception):
-    def __init__(self, line: int):
+if _CParser is not None:
+    class _Loader(_BoundedComposer, _CParser):
+        def __init__(self, stream):
+            _CParser.__init__(self, stream)
+            _BoundedComposer.__init__(self)
+
+        def dispose(self):
+            pass
+else:  # pragma: no cover - PyYAML without libyaml
+    class _Loader(_BoundedComposer, yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser):
+        def __init__(self, stream):
+            yaml.reader.Reader.__init__(self, stream)
+            yaml.scanner.Scanner.__init__(self)
+            yaml.parser.Parser.__init__(self)
+            _BoundedComposer.__init__(self)
+
+        def dispose(self):
+            yaml.parser.Parser.dispose(self)
+
+
+class _Refused(Exception):
+    def __init__(self, line: int, message: str):
         self.line = line
+        self.message = message
 
 
 class _Builder:
@@ -71,6 +103,7 @@ class _Builder:
     def __init__(self, file):
         self.file = file
         self.nodes = 0
+        self._constructor = yaml.constructor.SafeConstructor()
 
     def build(self, node: yaml.Node, path: PathKey, lines: dict[PathKey, int] | None, depth: int = 0) -> Any:
         line = node.start_mark.line + 1
@@ -125,14 +158,11 @@ class _Builder:
         if len(node.value) > MAX_SCALAR_CHARS:
             raise _fail(self.file, line, _dotted(path), f"a value of {len(node.value):,} characters "
                                                         f"(at most {MAX_SCALAR_CHARS:,})")
-        loader = yaml.SafeLoader("")
-        try:
-            value = loader.construct_object(node, deep=True)
-        except (yaml.YAMLError, ValueError, OverflowError) as exc:
-            problem = getattr(exc, "problem", None) or str(exc)
+        try:  # the safe constructor resolves int/float/bool/null/str/timestamp exactly as safe_load would
+            value = self._constructor.construct_object(node, deep=True)
+        except Exception as exc:  # ValueError, KeyError (!!bool maybe), OverflowError, ConstructorError
+            problem = getattr(exc, "problem", None) or f"{type(exc).__name__}: {exc}"
             raise _fail(self.file, line, _dotted(path), f"cannot read the value: {_clip(problem)}") from None
-        finally:
-            loader.dispose()
         if isinstance(value, float) and not math.isfinite(value):
             raise _fail(self.file, line, _dotted(path), f"{_clip(node.value)!r} is not a finite number "
                                                         "(inf and nan are not allowed)")
@@ -176,8 +206,9 @@ def read_study_bytes(path: Path) -> bytes:
 
 def decode_study(data: bytes, path: Path | str) -> str:
     """UTF-8 text (a UTF-8 byte-order mark is allowed); anything else names the line of the first bad byte."""
-    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
-        raise _fail(path, 1, "", "the file is UTF-16 (or UTF-32) encoded; save it as UTF-8")
+    head = data[:400]
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")) or (len(head) >= 4 and head.count(0) * 3 >= len(head)):
+        raise _fail(path, 1, "", "the file looks UTF-16 (or UTF-32) encoded; save it as UTF-8")
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -204,11 +235,11 @@ def _compose(text: str, path: Path | str) -> yaml.Node | None:
     if len(text) > MAX_FILE_BYTES:
         raise _fail(path, None, "", f"text longer than {MAX_FILE_BYTES // 1024} KiB")
     check_characters(text, path)
-    loader = _BoundedLoader(text)
+    loader = _Loader(text)
     try:
         return loader.get_single_node()
-    except _TooDeep as exc:
-        raise _fail(path, exc.line, "", f"nested deeper than {MAX_DEPTH} levels") from None
+    except _Refused as exc:
+        raise _fail(path, exc.line, "", exc.message) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         line = mark.line + 1 if mark is not None else None
