@@ -123,7 +123,13 @@ def to_si(value: Any, unit: str) -> float:
         return out
     if not isinstance(value, str):
         raise UnitError(f"expected a number or a quantity string in {unit}, got {type(value).__name__}")
-    if _NUMBER.fullmatch(value) and not _NUMBER.fullmatch(value).group(2):  # YAML 1.1 reads "1e-3" as a string
+    return _string_to_si(value, unit)
+
+
+@lru_cache(maxsize=4096)  # a sweep repeats the same strings in every case; pint is slow per call
+def _string_to_si(value: str, unit: str) -> float:
+    number = _NUMBER.fullmatch(value)
+    if number and not number.group(2):  # YAML 1.1 reads "1e-3" as a string: a bare number is SI as it stands
         return _finite(float(value), value)
     q = _quantity(value)
     if not q.dimensionality == _dimensionality(unit):

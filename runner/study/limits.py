@@ -12,7 +12,7 @@ import importlib
 import pkgutil
 from dataclasses import dataclass
 
-DEFAULT_MAX_CASES = 100_000
+DEFAULT_MAX_CASES = 10_000  # the thesis studies have at most 8; validating 10,000 cases takes seconds
 DEFAULT_MAX_STEPS = 50_000_000
 DEFAULT_TIME_LIMIT = 900.0  # s of wall-clock time per simulation case without its own time_limit
 
