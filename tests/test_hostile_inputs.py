@@ -212,6 +212,26 @@ def test_set_errors_name_the_argument_not_the_file(tmp_path, capsys):
     assert "expected key.path=value" in capsys.readouterr().err
 
 
+def test_backend_names_come_from_the_backends_registry():
+    from runner.backends import BACKENDS
+
+    for name in ("native", "fmu", "fmu_py"):
+        text = GOOD.replace("dt: 0.01}", f"dt: 0.01, backend: {name}}}")
+        assert load_study_text(text).cases[0].simulation.backend == name
+    with pytest.raises(StudyError) as info:
+        load_study_text(GOOD.replace("dt: 0.01}", "dt: 0.01, backend: fmu_pi}"))
+    message = str(info.value)
+    assert "did you mean 'fmu_py'" in message and ", ".join(sorted(BACKENDS)) in message
+
+
+def test_a_simulation_case_has_a_time_limit_by_default():
+    from runner.study.limits import DEFAULT_TIME_LIMIT
+
+    assert load_study_text(GOOD).cases[0].simulation.case_time_limit == DEFAULT_TIME_LIMIT
+    limited = load_study_text(GOOD.replace("dt: 0.01}", "dt: 0.01, time_limit: 3}"))
+    assert limited.cases[0].simulation.case_time_limit == 3
+
+
 def test_valid_units_and_merge_keys_still_read():
     merged = GOOD.replace("initial: {theta: 0.01, omega: 0}", "initial: {<<: {theta: 0.02}, omega: 0}")
     assert load_study_text(merged).cases[0].initial.theta == pytest.approx(0.02)

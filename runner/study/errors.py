@@ -16,14 +16,19 @@ class Problem:
     message: str
 
     def __str__(self) -> str:
-        where = f"{self.file}:{self.line}" if self.line else f"{self.file}"
+        where = f"{_printable(self.file)}:{self.line}" if self.line else _printable(self.file)
         return f"{where}: {_clip(self.field, 80) or '(top level)'}: {_clip(self.message, 300)}"
 
 
 def _clip(text: object, limit: int) -> str:
     """One line of at most ``limit`` characters: a message must never echo a huge input."""
-    text = " ".join(str(text).split())
+    text = " ".join(_printable(text).split())
     return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _printable(text: object) -> str:
+    """Control characters shown as '?': an error message must not drive the terminal."""
+    return "".join(c if c.isprintable() or c in " \t\n" else "?" for c in str(text))
 
 
 class StudyError(Exception):

@@ -53,7 +53,14 @@ def parse_override(text: str) -> tuple[str, Any]:
     key = key.strip()
     if not key or len(key) > 200 or not all(p.isidentifier() for p in key.split(".")):
         raise StudyError([Problem(where, None, clip(key), "expected a dotted key such as model.damping")])
-    return key, load_value_text(value, where) if value.strip() else ""
+    if not value.strip():
+        return key, ""
+    try:
+        return key, load_value_text(value, where)
+    except StudyError as exc:  # text that is not YAML (``--set title=Fig. 4: x``) is taken as written
+        if all(p.message.startswith("not valid YAML") for p in exc.problems) and len(value) <= 10_000:
+            return key, value
+        raise
 
 
 def load_study(path: Path, overrides: dict[str, Any] | None = None, limits: Limits | None = None) -> Study:
