@@ -25,6 +25,9 @@ _NUMBER = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)(?=[\sA-Za-
 _TOKEN = re.compile(r"\s+|\*\*|\^|\*|/|\(|\)|[A-Za-z_µμΩ°%][A-Za-z0-9_µμΩ°]*|[-+]?\d+(?:\.\d+)?|.", re.S)
 
 
+_NAME = r"[A-Za-z_µμΩ°%][A-Za-z0-9_µμΩ°]*"
+
+
 class UnitError(ValueError):
     """A value's unit is unknown or of the wrong dimension."""
 
@@ -61,13 +64,13 @@ def check_unit_expression(unit: str) -> None:
             elif token != "1":  # "1/s" is a unit; any other number inside a unit is arithmetic
                 raise UnitError(f"number {token!r} inside the unit {_clip(unit)!r}: write the number first, "
                                 "then the unit")
-        elif token in ("^", "**"):
-            if previous in ("^", "**", ""):
-                raise UnitError(f"misplaced power in the unit {_clip(unit)!r}")
-        elif not (token in ("*", "/", "(", ")") or re.fullmatch(r"[A-Za-z_µμΩ°%][A-Za-z0-9_µμΩ°]*", token)):
+        elif token in ("^", "**"):  # only a unit name takes a power: no (m^12)^12^... towers
+            if not re.fullmatch(_NAME, previous):
+                raise UnitError(f"a power must follow a unit name (as in m^2) in {_clip(unit)!r}")
+        elif not (token in ("*", "/", "(", ")") or re.fullmatch(_NAME, token)):
             raise UnitError(f"unexpected {token!r} in the unit {_clip(unit)!r}")
         previous = token
-    for i in range(len(tokens) - 3):  # a power of a power: m^2^3, m**2**3
+    for i in range(len(tokens) - 2):  # a power of a power: m^2^3, m**2**3
         if tokens[i] in ("^", "**") and tokens[i + 2] in ("^", "**"):
             raise UnitError(f"repeated power in the unit {_clip(unit)!r}")
 
@@ -135,7 +138,11 @@ def _string_to_si(value: str, unit: str) -> float:
     if not q.dimensionality == _dimensionality(unit):
         raise UnitError(f"{_clip(value)!r} is not a quantity in {unit} (dimension {q.dimensionality} "
                         f"instead of {_dimensionality(unit)})")
-    return _finite(q.to(unit).magnitude, value)
+    try:
+        magnitude = q.to(unit).magnitude
+    except (ArithmeticError, ValueError) as exc:  # OverflowError of a huge prefix power, among others
+        raise UnitError(f"cannot convert {_clip(value)!r} to {unit}: {type(exc).__name__}") from None
+    return _finite(magnitude, value)
 
 
 def si_unit_of(value: str) -> tuple[float, str]:

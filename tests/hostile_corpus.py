@@ -195,6 +195,9 @@ UNITS = [
     ("unit_semicolon", _sub("748.199 kg*mm^2", '"1 kg;m"'), 4),
     ("unit_fractional_power", _sub("748.199 kg*mm^2", '"1 kg*m^2.5"'), 4),
     ("unit_only_number_word", _sub("22 N*mm*s/rad", "twenty-two N*mm*s/rad"), 5),
+    ("unit_power_of_group_tower", _sub("748.199 kg*mm^2", '"1 ((((m^12)^12)^12)^12)^12"'), 4),
+    ("unit_prefix_overflow", _sub("748.199 kg*mm^2", '"1e300 Yg*Ym^2"'), 4),
+    ("unit_numeric_tail", _sub("22 N*mm*s/rad", "22 N*mm*s/rad 7"), 5),
     ("unit_long", _sub("748.199 kg*mm^2", "1 " + "kg*m^2/" * 20 + "kg"), 4),
 ]
 
