@@ -133,8 +133,9 @@ class SimulationSpec(Strict):
             raise ValueError("t_end must be after t_start")
         if self.dt > self.t_end - self.t_start:
             raise ValueError("dt is longer than the simulated span")
-        if (self.t_end - self.t_start) / self.dt > 5e6:
-            raise ValueError("more than 5 million output points; raise dt")
+        points = (self.t_end - self.t_start) / self.dt
+        if points > 5e6:
+            raise ValueError(f"{points:.3g} output points (span / dt) is more than 5 million; raise dt")
         # The step cap is checked when a study file is read (the loader passes its limits as context); a
         # case re-validated in a worker was accepted then, possibly under a raised --max-steps.
         max_steps = (info.context or {}).get("max_steps")
