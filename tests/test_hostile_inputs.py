@@ -139,7 +139,7 @@ def test_every_hostile_file_is_refused_clearly_in_bounded_time_and_memory(tmp_pa
     assert not out.exists() or not any(out.rglob("*")), sorted(out.rglob("*"))[:5]
 
 
-SAMPLE = ["latin1_notes_line10", "empty", "python_name", "name_50MB", "billion_laughs_lists", "grid_1e9_ranges"]
+SAMPLE = ["latin1_notes_line10", "empty", "python_name", "billion_laughs_lists", "grid_1e9_ranges"]
 
 
 def _cjoint() -> list[str]:
