@@ -75,10 +75,10 @@ def run_study(study: Study, root: Path, opts: RunOptions) -> StudySummary:
     store.write_manifest(records, units, meta)
     plots: list[Path] = []
     if not outcome.interrupted:
-        from .kinds import get_kind
+        from .plotting import plot_study
 
         try:
-            plots = get_kind(study.kind).plot(store.dir, StoredStudy.open(store))
+            plots = plot_study(study.kind, StoredStudy.open(store))
             (store.dir / "plot_error.json").unlink(missing_ok=True)  # a stale error of an earlier run
         except Exception as exc:  # a failed plot must not lose the computed results
             store.write_json("plot_error.json", {"error": f"{type(exc).__name__}: {exc}"})

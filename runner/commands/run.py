@@ -43,6 +43,7 @@ def register(sub) -> None:
 def handle(args) -> int:
     from ..claims import claims_of_study
     from ..execute import RunOptions
+    from ..kinds import check_backends
     from ..run import run_study
     from ..study import StudyError, load_studies, parse_override
     from ..study.errors import Problem
@@ -55,6 +56,7 @@ def handle(args) -> int:
                                   "--backend")])
     overrides = dict(parse_override(o) for o in args.overrides)
     studies = load_studies(args.targets, overrides)
+    check_backends(studies, args.backend)  # every kind runs on the backend asked for, before anything runs
     for study in studies:  # a broken claims file stops the run before anything is written, like a broken study
         if study.spec.reference:
             claims_of_study(study.name, study.spec.reference, args.reference)

@@ -42,7 +42,3 @@ def error_equation(spec: ActuatorSpec, motor_torque: Harmonic = Harmonic()) -> S
     return SeaErrorEquation(spec.motor_inertia, spec.inertia, spec.damping, torque_law(spec.torque), motor_torque)
 
 
-def title_of(stored) -> str:
-    return stored.meta.get("title") or stored.meta.get("study", "")
-
-

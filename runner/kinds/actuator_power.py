@@ -18,7 +18,6 @@ and its statistics over the same window are those of any whole cycle).
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -26,11 +25,10 @@ from pydantic import Field
 
 from ..analysis.power import PowerResult, SineMotion, pea_power, sea_power
 from ..backends import Trajectory
-from ..plots import MAX_LINES, axis_label, pyplot, save_figure
 from ..study.quantities import Q
 from ..study.schema import Strict, StudyBase
-from . import CaseResult, Kind, register_kind
-from ._actuator import ActuatorSpec, parallel_elastic, series_elastic, title_of
+from . import NATIVE, CaseResult, Kind, register_kind
+from ._actuator import ActuatorSpec, parallel_elastic, series_elastic
 
 
 class MotionSpec(Strict):
@@ -74,6 +72,7 @@ def _statistics(prefix: str, r: PowerResult) -> tuple[dict, dict]:
 class ActuatorPower(Kind):
     name = "actuator_power"
     Study = ActuatorPowerStudy
+    backends = NATIVE
 
     def run_case(self, case: ActuatorPowerStudy, backend: str | None = None) -> CaseResult:
         motion, an = SineMotion(case.motion.amplitude, case.motion.frequency), case.analysis
@@ -99,65 +98,3 @@ class ActuatorPower(Kind):
         sunits.update({"sea_max_abs_error": "rad", "sea_window_start": "s", "peak_power_ratio_pea_sea": "1",
                        "pea_peak_torque": "N*m", "sea_peak_torque": "N*m"})
         return CaseResult(Trajectory(sea.t, cols, units), scalars, sunits)
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        cases = list(stored.ok_cases())[:MAX_LINES]
-        if not cases:
-            return []
-        return [self._plot_sea_motion(stored, cases), self._plot_power(stored, cases)]
-
-    def _plot_sea_motion(self, stored, cases) -> Path:
-        """Fig. 6.8: pendulum and SEA motor angle, and the motor-position error."""
-        plt = pyplot()
-
-        fig, (ax_a, ax_e) = plt.subplots(2, 1, figsize=(10, 7), sharex=True, constrained_layout=True)
-        for n, (row, frame, units) in enumerate(cases):
-            colour, label = f"C{n % 10}", stored.label(row)
-            if n == 0:
-                ax_a.plot(frame["time"], frame["theta_p"], "k-", lw=1.8, alpha=0.5,
-                          label="pendulum theta_p (prescribed)")
-            ax_a.plot(frame["time"], frame["sea_theta_m"], "--", color=colour, lw=1.0,
-                      label=f"SEA motor theta_m, {label}")
-            ax_e.plot(frame["time"], frame["sea_error"], color=colour, lw=1.0, label=label)
-        ax_a.set_ylabel(axis_label("angle", "rad"))
-        ax_a.set_title("SEA: pendulum and motor position")
-        ax_e.set_ylabel(axis_label("error theta_m - theta_p", "rad"))
-        ax_e.set_xlabel(axis_label("time", "s"))
-        ax_e.set_title("SEA: motor-position error")
-        for ax in (ax_a, ax_e):
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=7)
-        fig.suptitle(title_of(stored))
-        return save_figure(fig, stored.store.plot_path("sea_motion.png"))
-
-    def _plot_power(self, stored, cases) -> Path:
-        """Figs. 6.9/6.10: power time series of both configurations and their peak |P| per case."""
-        plt = pyplot()
-
-        fig, (ax_p, ax_s, ax_b) = plt.subplots(1, 3, figsize=(17, 4.8), constrained_layout=True)
-        labels, peaks = [], []
-        for n, (row, frame, units) in enumerate(cases):
-            colour, label = f"C{n % 10}", stored.label(row)
-            window = frame["time"] >= row["sea_window_start"]
-            ax_p.plot(frame["time"][window], frame["pea_power"][window], color=colour, lw=1.0, label=label)
-            ax_s.plot(frame["time"][window], frame["sea_power"][window], color=colour, lw=1.0, label=label)
-            labels.append(label)
-            peaks.append((row["pea_peak_power"], row["sea_peak_power"]))
-        for ax, name in ((ax_p, "PEA"), (ax_s, "SEA")):
-            ax.set_xlabel(axis_label("time", "s"))
-            ax.set_ylabel(axis_label(f"{name} motor power P = T_m theta_m'", "W"))
-            ax.set_title(f"{name} motor power (analysis window)")
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=7)
-        x = np.arange(len(labels))
-        pea_peaks, sea_peaks = np.array(peaks).T
-        ax_b.bar(x - 0.2, pea_peaks, 0.4, label="PEA")
-        ax_b.bar(x + 0.2, sea_peaks, 0.4, label="SEA")
-        ax_b.set_yscale("log")
-        ax_b.set_xticks(x, labels, rotation=20, fontsize=7)
-        ax_b.set_ylabel(axis_label("peak |P|", "W"))
-        ax_b.set_title("peak motor power per case (log scale)")
-        ax_b.grid(True, axis="y", alpha=0.3)
-        ax_b.legend(fontsize=8)
-        fig.suptitle(title_of(stored))
-        return save_figure(fig, stored.store.plot_path("actuator_power.png"))

@@ -17,7 +17,6 @@ point (theta, omega).
 from __future__ import annotations
 
 from dataclasses import replace
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -30,7 +29,7 @@ from ..analysis.steady_state import integrate_periods
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, StateSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
+from . import NATIVE, CaseResult, Kind, register_kind
 from ._build import initial_state, pendulum
 
 
@@ -107,6 +106,7 @@ def amplitude_sweep(joint: PendulumJoint, amplitudes: np.ndarray, y0: np.ndarray
 class AmplitudeSweep(Kind):
     name = "amplitude_sweep"
     Study = AmplitudeSweepStudy
+    backends = NATIVE
 
     def run_case(self, case: AmplitudeSweepStudy, backend: str | None = None) -> CaseResult:
         base = pendulum(case.model)
@@ -132,24 +132,3 @@ class AmplitudeSweep(Kind):
         units = {"forcing_amplitude": "N*m", "theta": "rad", "omega": "rad/s", "period": "1"}
         return CaseResult(Trajectory(None, table, units), scalars,
                           {"first_amplitude_not_period1_up": "N*m", "first_amplitude_not_period1_down": "N*m"})
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        from ..plots import pyplot, save_figure
-        plt = pyplot()
-
-        title = stored.meta.get("title") or stored.meta.get("study", "")
-        paths = []
-        for row, frame, _units in stored.ok_cases():
-            fig, axes = plt.subplots(1, 2, figsize=(13, 4.6), constrained_layout=True, sharey=True)
-            for ax, name in zip(axes, ("up", "down")):
-                f = frame[frame["direction"] == name]
-                ax.plot(f["forcing_amplitude"], f["theta"], ".", color="k", ms=3, alpha=0.6)
-                ax.set_title(f"swept {name}")
-                ax.set_xlabel("forcing amplitude [N*m] (normalised studies: T0 [1/s^2])")
-                ax.grid(True, alpha=0.3)
-            axes[0].set_ylabel("stroboscopic theta [rad]")
-            fig.suptitle(f"{title}\n{stored.label(row)}: bifurcation diagram at w = {row.get('frequency')} rad/s")
-            path = stored.store.plot_path(f"bifurcation_case-{int(row['case']):04d}.png")
-            save_figure(fig, path)
-            paths.append(path)
-        return paths

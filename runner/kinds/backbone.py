@@ -16,7 +16,6 @@ Damping in the study's model is ignored (the backbone is the undamped family) an
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -27,10 +26,9 @@ from fmu_src.model import PolynomialTorque
 from ..analysis import hbm, mhbm
 from ..analysis.lyapunov import tangent_stiffness
 from ..backends import Trajectory
-from ..plots import axis_label, pyplot, save_figure
 from ..study.quantities import Q
 from ..study.schema import JointSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
+from . import NATIVE, CaseResult, Kind, register_kind
 from ._build import pendulum
 
 
@@ -77,6 +75,7 @@ def _character(omega_linear: float, omega_end: float) -> str:
 class Backbone(Kind):
     name = "backbone"
     Study = BackboneStudy
+    backends = NATIVE
 
     def run_case(self, case: BackboneStudy, backend: str | None = None) -> CaseResult:
         joint = pendulum(case.model)
@@ -108,38 +107,3 @@ class Backbone(Kind):
         scalar_units = {k: "rad/s" for k in scalars if k.startswith("omega")}
         scalar_units.update(amplitude_max="rad", one_term_rel_error_max="1", hbm_rel_error_max="1")
         return CaseResult(Trajectory(None, columns, units), scalars, scalar_units)
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        cases = list(stored.ok_cases())
-        if not cases:
-            return []
-        fig, axes = pyplot().subplots(len(cases), 2, figsize=(11, 4.0 * len(cases)), squeeze=False,
-                                 constrained_layout=True)
-        for (row, frame, units), (ax_w, ax_e) in zip(cases, axes):
-            label = stored.label(row)
-            ax_w.plot(frame["peak"], frame["omega_exact"], "k-", lw=2.2, alpha=0.35, label="exact (energy integral)")
-            ax_w.plot(frame["peak"], frame["omega_hbm"], "C0--", lw=1.2,
-                      label=f"harmonic balance, H = {row.get('harmonics')}")
-            if np.any(np.isfinite(frame["omega_one_term"])):
-                ax_w.plot(frame["peak"], frame["omega_one_term"], "C3:", lw=1.5, label="one-term closed form")
-            span = np.nanmax(frame["omega_exact"]) - np.nanmin(frame["omega_exact"])
-            if span <= 1e-6 * np.nanmax(frame["omega_exact"]):  # a linear joint: keep rounding noise off the axis
-                ax_w.set_ylim(np.nanmean(frame["omega_exact"]) * np.array([0.9, 1.1]))
-            ax_w.set_xlabel(axis_label("peak amplitude", units.get("peak")))
-            ax_w.set_ylabel(axis_label("free-oscillation frequency", units.get("omega_exact")))
-            ax_w.set_title(f"backbone: {label}")
-            for col, style, name in (("rel_error_one_term", "C3:", "one-term"), ("rel_error_hbm", "C0--", "H-term")):
-                err = np.abs(frame[col].to_numpy(dtype=float))
-                if np.any(np.isfinite(err) & (err > 0)):
-                    ax_e.semilogy(frame["peak"], np.where(err > 0, err, np.nan), style, lw=1.3, label=name)
-            ax_e.set_xlabel(axis_label("peak amplitude", units.get("peak")))
-            ax_e.set_ylabel("|omega / omega_exact - 1| [1]")
-            ax_e.set_title("error against the energy integral")
-            for ax in (ax_w, ax_e):
-                ax.grid(True, alpha=0.3)
-                if ax.get_legend_handles_labels()[0]:
-                    ax.legend(fontsize=8)
-        fig.suptitle(stored.meta.get("title") or stored.meta.get("study", ""))
-        path = stored.store.plot_path("backbone.png")
-        save_figure(fig, path)
-        return [path]

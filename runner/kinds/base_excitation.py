@@ -12,7 +12,6 @@ Scalars: the largest |theta_rel| overall and in the first and the last input per
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -21,11 +20,9 @@ from fmu_src.model import BaseExcitation as BaseExcitationSystem
 from fmu_src.model import BaseMotion
 
 from ..backends import get_backend
-from ..plots import MAX_LINES, axis_label, pyplot, save_figure
 from ..study.quantities import Q
 from ..study.schema import JointSpec, SimulationSpec, StateSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
-from ._actuator import title_of
+from . import TIME_DOMAIN, CaseResult, Kind, register_kind
 from ._build import grid_and_options, gravity, initial_state, torque_law
 
 
@@ -59,6 +56,7 @@ def _max_abs_in(t: np.ndarray, x: np.ndarray, start: float, stop: float) -> floa
 class BaseExcitationKind(Kind):
     name = "base_excitation"
     Study = BaseExcitationStudy
+    backends = TIME_DOMAIN
 
     def run_case(self, case: BaseExcitationStudy, backend: str | None = None) -> CaseResult:
         name = backend or case.simulation.backend
@@ -76,26 +74,3 @@ class BaseExcitationKind(Kind):
         }
         units = {k: "rad" for k in scalars}
         return CaseResult(traj, scalars, units)
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        plt = pyplot()
-
-        cases = list(stored.ok_cases())[:MAX_LINES]
-        fig, (ax_a, ax_r) = plt.subplots(2, 1, figsize=(10, 7), sharex=True, constrained_layout=True)
-        units: dict[str, str] = {}
-        for n, (row, frame, units) in enumerate(cases):
-            label, colour = stored.label(row), f"C{n % 10}"
-            if n == 0:
-                ax_a.plot(frame["time"], frame["theta_base"], "k-", lw=1.6, alpha=0.5, label="input plate theta_b")
-            ax_a.plot(frame["time"], frame["theta"], "--", color=colour, lw=1.0, label=f"output theta ({label})")
-            ax_r.plot(frame["time"], frame["theta_rel"], color=colour, lw=0.8, label=label)
-        ax_a.set_ylabel(axis_label("angle", units.get("theta", "rad")))
-        ax_a.set_title("input and output angle")
-        ax_r.set_ylabel(axis_label("relative angle theta - theta_b", units.get("theta_rel", "rad")))
-        ax_r.set_xlabel(axis_label("time", units.get("time", "s")))
-        ax_r.set_title("relative angle (joint deflection)")
-        for ax in (ax_a, ax_r):
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=8)
-        fig.suptitle(title_of(stored))
-        return [save_figure(fig, stored.store.plot_path("base_excitation.png"))]

@@ -8,7 +8,6 @@ attractors, their periods and the share of the grid each one takes.
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -18,7 +17,7 @@ from ..analysis.basins import DIVERGED, NOT_PERIODIC, basin_map
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import HarmonicSpec, JointSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
+from . import NATIVE, CaseResult, Kind, register_kind
 from ._build import pendulum
 
 
@@ -60,6 +59,7 @@ class BasinMapStudy(StudyBase):
 class BasinMap(Kind):
     name = "basin_map"
     Study = BasinMapStudy
+    backends = NATIVE
 
     def run_case(self, case: BasinMapStudy, backend: str | None = None) -> CaseResult:
         spec = case.integration
@@ -81,33 +81,3 @@ class BasinMap(Kind):
             scalars[f"attractor{k}_theta"] = float(a.points[-1, 0])
             scalars[f"attractor{k}_omega"] = float(a.points[-1, 1])
         return CaseResult(Trajectory(None, table, {"theta0": "rad", "omega0": "rad/s"}), scalars, {})
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        from matplotlib.colors import ListedColormap
-
-        from ..plots import pyplot, save_figure
-
-        plt = pyplot()
-
-        title = stored.meta.get("title") or stored.meta.get("study", "")
-        paths = []
-        for row, frame, _units in stored.ok_cases():
-            th, om = np.unique(frame["theta0"]), np.unique(frame["omega0"])
-            labels = frame["label"].to_numpy().reshape(om.size, th.size)
-            n = max(1, int(labels.max()) + 1)
-            colors = ["black", "0.6"] + [f"C{k % 10}" for k in range(n)]
-            fig, ax = plt.subplots(figsize=(6.5, 5.2), constrained_layout=True)
-            ax.pcolormesh(th, om, labels + 2, cmap=ListedColormap(colors), vmin=-0.5, vmax=n + 1.5, shading="nearest")
-            periods = str(row["attractor_periods"]).split(",")
-            for k in range(n):
-                ax.plot([], [], "s", color=colors[k + 2], label=f"attractor {k} (period {periods[k]})")
-            ax.plot([], [], "s", color="0.6", label="not periodic")
-            ax.plot([], [], "s", color="black", label="escaped")
-            ax.set_xlabel("initial theta [rad]")
-            ax.set_ylabel("initial omega [rad/s]")
-            ax.legend(fontsize=7, loc="upper right")
-            ax.set_title(f"{title}\n{stored.label(row)}: basins of attraction")
-            path = stored.store.plot_path(f"basins_case-{int(row['case']):04d}.png")
-            save_figure(fig, path)
-            paths.append(path)
-        return paths

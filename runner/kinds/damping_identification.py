@@ -21,11 +21,9 @@ from pydantic import Field, ValidationInfo, field_validator
 from ..analysis.identification import identify_damping, read_series
 from ..backends import Trajectory
 from ..paths import ROOT
-from ..plots import axis_label, pyplot, save_figure
 from ..study.quantities import Q
 from ..study.schema import GravitySpec, PolynomialTorqueSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
-from ._actuator import title_of
+from . import NATIVE, CaseResult, Kind, register_kind
 from ._build import gravity
 
 UNITS = {"B": "N*m*s/rad", "a": "N*m/rad", "y": "N*m/rad^3", "theta0": "rad"}
@@ -82,6 +80,7 @@ def _sha256(path: Path) -> str:
 class DampingIdentification(Kind):
     name = "damping_identification"
     Study = DampingIdentificationStudy
+    backends = NATIVE
 
     def run_case(self, case: DampingIdentificationStudy, backend: str | None = None) -> CaseResult:
         path = data_path(case.data)
@@ -105,26 +104,3 @@ class DampingIdentification(Kind):
 
     def input_digest(self, case: DampingIdentificationStudy) -> str | None:
         return _sha256(data_path(case.data))
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        plt = pyplot()
-
-        paths = []
-        for row, frame, units in stored.ok_cases():
-            fig, (ax_t, ax_r) = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True, constrained_layout=True,
-                                            gridspec_kw={"height_ratios": [3, 1]})
-            ax_t.plot(frame["time"], frame["theta_measured"], ".", ms=2, color="0.4", label="record")
-            ci = f"[{row['B_ci_low']:.4g}, {row['B_ci_high']:.4g}]"
-            ax_t.plot(frame["time"], frame["theta_model"], "C3-", lw=1.2,
-                      label=f"model: B = {row['B']:.5g} N*m*s/rad, 95 % CI {ci}, fit {row['fit_percent']:.2f} %")
-            ax_r.plot(frame["time"], frame["residual"], "C0-", lw=0.8)
-            ax_t.set_ylabel(axis_label("theta", units.get("theta_measured", "rad")))
-            ax_r.set_ylabel(axis_label("record - model", units.get("residual", "rad")))
-            ax_r.set_xlabel(axis_label("time", "s"))
-            ax_t.set_title("free vibration: record and identified model")
-            for ax in (ax_t, ax_r):
-                ax.grid(True, alpha=0.3)
-            ax_t.legend(fontsize=8)
-            fig.suptitle(title_of(stored))
-            paths.append(save_figure(fig, stored.store.plot_path(f"damping_identification_{int(row['case']):04d}.png")))
-        return paths

@@ -13,7 +13,6 @@ positive exponent that converged; "not periodic" alone is not chaos.
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -25,7 +24,7 @@ from ..analysis.classify import ForcedRun, response_label, run_forced
 from ..analysis.steady_state import TWO_PI, Trajectory as PhaseTrajectory, measure_trajectory
 from ..backends.base import Trajectory, trajectory_from_states
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
+from . import NATIVE, BatchedKind, CaseResult, check_backend, register_kind
 from ._build import initial_state, pendulum
 
 
@@ -143,25 +142,18 @@ def run_forced_cases(cases: list, joints: list[PendulumJoint], spec: ForcedInteg
 
 
 @register_kind
-class ForcedResponse(Kind):
+class ForcedResponse(BatchedKind):
     name = "forced_response"
     Study = ForcedResponseStudy
-    batchable = True
-
-    def run_case(self, case: ForcedResponseStudy, backend: str | None = None) -> CaseResult:
-        result = self.run_batch([case], backend)[0]
-        if isinstance(result, Exception):
-            raise result
-        return result
+    backends = NATIVE  # its own batched RK4 in forcing phase
 
     def run_batch(self, cases: list[ForcedResponseStudy], backend: str | None = None) -> list[CaseResult | Exception]:
         """Cases with the same integration settings and stackable models advance as one batch."""
-        if backend not in (None, "native"):
-            raise ValueError(f"forced_response integrates with its own batched RK4; backend {backend!r} is not used")
+        check_backend(self, backend)
         joints = [pendulum(c.model, c.forcing) for c in cases]
         specs = {c.integration for c in cases}
         if len(cases) > 1 and (len(specs) != 1 or not can_stack(joints)):
-            return super().run_batch(cases, backend)
+            return self.run_each(cases, backend)
         spec = cases[0].integration
         run = run_forced_cases(cases, joints, spec)
         out: list[CaseResult | Exception] = []
@@ -173,44 +165,3 @@ class ForcedResponse(Kind):
             except Exception as exc:  # one lane's failure is its own
                 out.append(exc)
         return out
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        title = stored.meta.get("title") or stored.meta.get("study", "")
-        paths = []
-        for row, frame, units in stored.ok_cases():
-            label = stored.label(row)
-            lam = row.get("lyapunov_exponent", float("nan"))
-            head = f"{title}\n{label}: {row.get('response')}, lambda = {lam:.4g} 1/s ({row.get('lyapunov_method')})"
-            path = stored.store.plot_path(f"forced_response_case-{int(row['case']):04d}.png")
-            paths.append(forced_case_figure(frame, units, path, head))
-        return paths
-
-
-def forced_case_figure(frame, units: dict[str, str], path: Path, title: str) -> Path:
-    """Time series, phase portrait and stroboscopic section of one stored case (transient in grey)."""
-    from ..plots import axis_label, pyplot, save_figure
-    plt = pyplot()
-
-    steady = frame["steady"].to_numpy(bool)
-    strobe = frame["strobe"].to_numpy(bool)
-    t, th, om = frame["time"].to_numpy(), frame["theta"].to_numpy(), frame["omega"].to_numpy()
-    fig, (ax_t, ax_p, ax_s) = plt.subplots(1, 3, figsize=(16, 4.4), constrained_layout=True)
-    ax_t.plot(t[~steady], th[~steady], color="0.65", lw=0.7, label="transient")
-    ax_t.plot(t[steady], th[steady], color="C0", lw=0.8, label="measured window")
-    ax_p.plot(th[~steady], om[~steady], color="0.8", lw=0.4, label="transient")
-    ax_p.plot(th[steady], om[steady], color="C0", lw=0.7, label="measured window")
-    ax_p.plot(th[steady & strobe], om[steady & strobe], "o", color="C3", ms=4, label="stroboscopic points")
-    ax_s.plot(th[~steady & strobe], om[~steady & strobe], ".", color="0.6", ms=3, label="transient")
-    ax_s.plot(th[steady & strobe], om[steady & strobe], "o", color="C3", ms=4, label="measured window")
-    for ax, (xl, yl, name) in zip((ax_t, ax_p, ax_s), ((("time", "s"), ("theta", "rad"), "time series"),
-                                                       (("theta", "rad"), ("omega", "rad/s"), "phase portrait"),
-                                                       (("theta", "rad"), ("omega", "rad/s"),
-                                                        "stroboscopic section (t = 2 pi n / w)"))):
-        ax.set_xlabel(axis_label(xl[0], units.get(xl[0], xl[1])))
-        ax.set_ylabel(axis_label(yl[0], units.get(yl[0], yl[1])))
-        ax.set_title(name)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle(title)
-    save_figure(fig, path)
-    return path

@@ -10,7 +10,6 @@ the adaptive solver match closely" (thesis Fig. 3.2).
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
 from pydantic import Field
@@ -21,9 +20,8 @@ from fmu_src.model import can_stack
 
 from ..backends import SolverOptions, get_backend
 from ..backends.native import simulate_batch
-from ..plots import time_and_phase
 from ..study.schema import JointSpec, SimulationSpec, StateSpec, StudyBase
-from . import CaseResult, Kind, register_kind
+from . import TIME_DOMAIN, CaseResult, Kind, register_kind
 from ._build import grid_and_options, initial_state, pendulum
 
 
@@ -56,6 +54,7 @@ def mean_period(t: np.ndarray, x: np.ndarray) -> float:
 class FreeVibration(Kind):
     name = "free_vibration"
     Study = FreeVibrationStudy
+    backends = TIME_DOMAIN
 
     batchable = True
 
@@ -96,7 +95,3 @@ class FreeVibration(Kind):
             scalars["energy_drift_rel"] = float(np.max(np.abs(energy - e0)) / abs(e0)) if e0 else float("nan")
             units["energy_drift_rel"] = "1"
         return CaseResult(traj, scalars, units)
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        title = stored.meta.get("title") or stored.meta.get("study", "")
-        return [time_and_phase(stored, stored.store.plot_path("free_vibration.png"), title, difference=True)]

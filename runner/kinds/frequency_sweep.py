@@ -19,7 +19,6 @@ or ``hbm_H<n>`` (multi-harmonic continuation with Floquet stability, when asked 
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -32,7 +31,7 @@ from ..analysis.steady_state import FrequencySweep, frequency_sweep
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, StateSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
+from . import NATIVE, BatchedKind, CaseResult, check_backend, register_kind
 from ._build import pendulum
 from .forced_response import initial_states
 
@@ -236,25 +235,18 @@ def _concat(parts: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
 
 
 @register_kind
-class FrequencySweepKind(Kind):
+class FrequencySweepKind(BatchedKind):
     name = "frequency_sweep"
     Study = FrequencySweepStudy
-    batchable = True
-
-    def run_case(self, case: FrequencySweepStudy, backend: str | None = None) -> CaseResult:
-        result = self.run_batch([case], backend)[0]
-        if isinstance(result, Exception):
-            raise result
-        return result
+    backends = NATIVE  # its own batched RK4 in forcing phase
 
     def run_batch(self, cases: list[FrequencySweepStudy], backend: str | None = None) -> list[CaseResult | Exception]:
         """Sweeps on one frequency grid with one integration setting advance together."""
-        if backend not in (None, "native"):
-            raise ValueError(f"frequency_sweep integrates with its own batched RK4; backend {backend!r} is not used")
+        check_backend(self, backend)
         joints = [_joint(c) for c in cases]
         same = {(c.frequencies, c.integration) for c in cases}
         if len(cases) > 1 and (len(same) != 1 or not can_stack(joints)):
-            return super().run_batch(cases, backend)
+            return self.run_each(cases, backend)
         spec, grid = cases[0].integration, cases[0].frequencies.values()
         sweep = frequency_sweep(stack(joints) if len(joints) > 1 else joints[0], grid, spec.settle_periods,
                                 spec.measure_periods, spec.steps_per_period, y0=initial_states(cases),
@@ -300,14 +292,6 @@ class FrequencySweepKind(Kind):
         table_units = {"omega": "rad/s", "amplitude": "rad", "first_harmonic": "rad", "phase": "rad"}
         return CaseResult(Trajectory(time=None, columns=table, units=table_units), scalars, units)
 
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        title = stored.meta.get("title") or stored.meta.get("study", "")
-        cases = list(stored.ok_cases())
-        if not cases:
-            return []
-        return [response_figure(stored, cases, stored.store.plot_path("frequency_response.png"), title)]
-
-
 def _linear_natural_frequency(joint: PendulumJoint) -> float:
     """sqrt((tau'(0) + G'(0)) / I): the small-amplitude natural frequency (any torque law)."""
     from ..analysis.lyapunov import tangent_stiffness
@@ -321,58 +305,3 @@ def _joint(case: FrequencySweepStudy) -> PendulumJoint:
     joint = pendulum(case.model)
     return PendulumJoint(joint.inertia, joint.damping, joint.torque, joint.gravity,
                          Harmonic(case.forcing.amplitude, 1.0, case.forcing.phase))
-
-
-def broken(x: np.ndarray, y: np.ndarray, rel: float = 0.08) -> tuple[np.ndarray, np.ndarray]:
-    """x, y with NaN inserted where y jumps by more than ``rel`` of its range (no vertical joins)."""
-    if x.size < 2:
-        return x, y
-    gap = np.abs(np.diff(y)) > rel * (np.nanmax(y) - np.nanmin(y) or 1.0)
-    gap |= np.diff(x) > 3 * np.median(np.diff(x))
-    cut = np.flatnonzero(gap) + 1
-    return np.insert(x, cut, np.nan), np.insert(y, cut, np.nan)
-
-
-def response_figure(stored, cases, path: Path, title: str) -> Path:
-    """Amplitude and phase against frequency: sweeps as markers, harmonic balance as lines."""
-    from ..plots import MAX_LINES, pyplot, save_figure
-    plt = pyplot()
-
-    fig, (ax_a, ax_p) = plt.subplots(1, 2, figsize=(13, 4.8), constrained_layout=True)
-    for n, (row, frame, _units) in enumerate(cases[:MAX_LINES]):
-        color = f"C{n % 10}"
-        label = stored.label(row)
-        for curve, marker in (("sweep_up", "^"), ("sweep_down", "v")):
-            f = frame[frame["curve"] == curve]
-            for ax, col in ((ax_a, "amplitude"), (ax_p, "phase")):
-                ax.plot(f["omega"], f[col], marker, color=color, ms=3.5, mfc="none" if curve == "sweep_down" else color,
-                        ls="none", label=f"{label}: RK4 {curve.split('_')[1]}" if ax is ax_a else None)
-        for curve in sorted(set(frame["curve"]) - {"sweep_up", "sweep_down"}):
-            f = frame[frame["curve"] == curve]
-            for b in sorted(set(f["branch"])):
-                fb = f[f["branch"] == b].sort_values("omega")
-                for stable, style in ((True, "-"), (False, ":")):
-                    g = fb[fb["stable"] == stable]
-                    name = "one-term HBM" if curve == "hbm_one_term" else f"HBM {curve[4:]}"
-                    lab = f"{label}: {name} {'stable' if stable else 'unstable'}" if b == 0 or not stable else None
-                    for ax, col in ((ax_a, "amplitude"), (ax_p, "phase")):
-                        x, y = broken(g["omega"].to_numpy(), g[col].to_numpy())
-                        ax.plot(x, y, style, color=color, lw=1.0, alpha=0.8 if curve == "hbm_one_term" else 0.5,
-                                label=lab if ax is ax_a and len(g) else None)
-        jumps = [row.get("jump_frequency_up"), row.get("jump_frequency_down")]
-        for j in jumps:
-            if j is not None and np.isfinite(j):
-                ax_a.axvline(j, color=color, lw=0.6, ls="--", alpha=0.6)
-    ax_a.set_ylabel("amplitude [rad] (RK4: half peak-to-peak; HBM: A)")
-    ax_p.set_ylabel("phase lag of the first harmonic [rad]")
-    for ax in (ax_a, ax_p):
-        ax.set_xlabel("forcing frequency w [rad/s]")
-        ax.grid(True, alpha=0.3)
-    ax_a.set_title("amplitude (dashed verticals: jumps of the RK4 sweeps)")
-    ax_p.set_title("phase")
-    handles, labels = ax_a.get_legend_handles_labels()
-    uniq = dict(zip(labels, handles))
-    ax_a.legend(uniq.values(), uniq.keys(), fontsize=7)
-    fig.suptitle(title)
-    save_figure(fig, path)
-    return path

@@ -21,7 +21,6 @@ A cos(w t), dropping the phase: that comparison over the first periods is report
 from __future__ import annotations
 
 from dataclasses import replace
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -33,9 +32,8 @@ from ..analysis import hbm, mhbm
 from ..analysis.steady_state import Trajectory as PhaseTrajectory
 from ..analysis.steady_state import half_peak_to_peak, integrate_periods, measure_trajectory, settle_index
 from ..backends import DivergenceError, Trajectory
-from ..plots import axis_label, pyplot, save_figure
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
+from . import NATIVE, CaseResult, Kind, register_kind
 from ._build import pendulum
 
 TWO_PI = 2.0 * np.pi
@@ -119,6 +117,7 @@ def _stored_samples(n: int, start: int, spp: int, max_transient: int = 40000) ->
 class HbmVsTime(Kind):
     name = "hbm_vs_time"
     Study = HbmVsTimeStudy
+    backends = NATIVE
 
     def run_case(self, case: HbmVsTimeStudy, backend: str | None = None) -> CaseResult:
         joint = pendulum(case.model, case.forcing)
@@ -206,42 +205,3 @@ class HbmVsTime(Kind):
         scalar_units = {k: v for k, v in scalar_units.items() if k in scalars}
         keep = _stored_samples(len(t), start, spp)
         return CaseResult(Trajectory(t[keep], {k: v[keep] for k, v in columns.items()}, units), scalars, scalar_units)
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        cases = list(stored.ok_cases())[:8]
-        if not cases:
-            return []
-        fig, axes = pyplot().subplots(len(cases), 3, figsize=(16, 3.8 * len(cases)), squeeze=False,
-                                 constrained_layout=True)
-        for (row, frame, units), (ax_all, ax_zoom, ax_err) in zip(cases, axes):
-            t = frame["time"].to_numpy()
-            t_meas = float(row["measure_start_time"])
-            steady = t >= t_meas - 1e-12
-            label = stored.label(row)
-            ax_all.plot(t, frame["theta"], "k-", lw=0.8, label="time integration")
-            ax_all.axvline(float(row["transient_time"]), color="C2", ls=":", lw=1.0, label="transient ends")
-            if "theta_thesis_style" in frame:  # the thesis's comparison: A cos(w t) over the first periods
-                first = t <= float(row["thesis_window_periods"]) * TWO_PI / float(row["omega_forcing"]) * (1 + 1e-12)
-                ax_all.plot(t[first], frame["theta_thesis_style"][first], "C3--", lw=0.9,
-                            label="A cos(w t), thesis Ch. 5.3 style")
-            ax_all.set_title(f"whole run: {label}")
-            ax_zoom.plot(t[steady], frame["theta"][steady], "k-", lw=2.4, alpha=0.35, label="time integration")
-            ax_zoom.plot(t[steady], frame["theta_hbm"][steady], "C0--", lw=1.2,
-                         label=f"harmonic balance, H = {row.get('harmonics')}")
-            ax_err.plot(t[steady], frame["error_hbm"][steady], "C0-", lw=1.0, label="integration - H-term")
-            if "theta_hbm1" in frame:
-                ax_zoom.plot(t[steady], frame["theta_hbm1"][steady], "C3:", lw=1.4, label="one-term A cos(wt - phi)")
-                ax_err.plot(t[steady], frame["error_hbm1"][steady], "C3-", lw=1.0, label="integration - one-term")
-            ax_zoom.set_title(f"after the transient, w = {row['omega_forcing']:.5g} rad/s")
-            ax_err.set_title("difference after the transient")
-            for ax in (ax_all, ax_zoom, ax_err):
-                ax.set_xlabel(axis_label("time", "s"))
-                ax.grid(True, alpha=0.3)
-                ax.legend(fontsize=8)
-            ax_all.set_ylabel(axis_label("theta", units.get("theta")))
-            ax_zoom.set_ylabel(axis_label("theta", units.get("theta")))
-            ax_err.set_ylabel(axis_label("difference in theta", units.get("theta")))
-        fig.suptitle(stored.meta.get("title") or stored.meta.get("study", ""))
-        path = stored.store.plot_path("hbm_vs_time.png")
-        save_figure(fig, path)
-        return [path]

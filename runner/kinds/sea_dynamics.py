@@ -20,7 +20,6 @@ as an independent check of the curve and of jumps.
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -32,11 +31,10 @@ from ..analysis import hbm
 from ..analysis.power import invert_torque
 from ..analysis.steady_state import frequency_sweep
 from ..backends import Trajectory, get_backend
-from ..plots import MAX_LINES, axis_label, pyplot, save_figure, time_and_phase
 from ..study.quantities import Q
 from ..study.schema import SimulationSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
-from ._actuator import ActuatorSpec, error_equation, series_elastic, title_of
+from . import NATIVE, CaseResult, Kind, register_kind
+from ._actuator import ActuatorSpec, error_equation, series_elastic
 from ._build import grid_and_options, torque_law
 
 
@@ -147,6 +145,7 @@ def _escape_amplitude(law: PolynomialTorque) -> float:
 class SeaDynamics(Kind):
     name = "sea_dynamics"
     Study = SeaDynamicsStudy
+    backends = NATIVE
 
     def run_case(self, case: SeaDynamicsStudy, backend: str | None = None) -> CaseResult:
         if case.analysis == "frequency_response":
@@ -232,38 +231,3 @@ class SeaDynamics(Kind):
             scalars["sweep_peak_frequency"] = float(picked[int(np.argmax(up))])
             sunits.update(sweep_peak_amplitude="rad", sweep_peak_frequency="rad/s")
         return CaseResult(Trajectory(None, cols, units), scalars, sunits)
-
-    # -- plots ----------------------------------------------------------------------------
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        cases = list(stored.ok_cases())[:MAX_LINES]
-        if not cases:
-            return []
-        if "omega" in cases[0][1] and "time" not in cases[0][1]:
-            return [self._plot_response(stored, cases)]
-        form = stored.manifest["form"].iloc[0] if "form" in stored.manifest else ""
-        title = f"{title_of(stored)} [{form}]"
-        return [time_and_phase(stored, stored.store.plot_path("sea_error.png"), title, x="error", v="error_rate")]
-
-    def _plot_response(self, stored, cases) -> Path:
-        plt = pyplot()
-
-        fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
-        for n, (row, frame, units) in enumerate(cases):
-            colour, label = f"C{n % 10}", stored.label(row)
-            for i in range(1, 4):
-                amp, stable = frame[f"amplitude_{i}"].to_numpy(), frame[f"stable_{i}"].to_numpy(dtype=bool)
-                ax.plot(frame["omega"], np.where(stable, amp, np.nan), "-", color=colour, lw=1.3,
-                        label=f"one-term HBM, {label}" if i == 1 else None)
-                ax.plot(frame["omega"], np.where(~stable, amp, np.nan), ":", color=colour, lw=1.0)
-            if "amplitude_sweep_up" in frame:
-                ax.plot(frame["omega"], frame["amplitude_sweep_up"], "^", color=colour, ms=4,
-                        label=f"RK4 sweep up, {label}")
-                ax.plot(frame["omega"], frame["amplitude_sweep_down"], "v", color=colour, ms=4, mfc="none",
-                        label=f"RK4 sweep down, {label}")
-        ax.set_xlabel(axis_label("frequency omega", "rad/s"))
-        ax.set_ylabel(axis_label("error amplitude |e|", "rad"))
-        ax.set_title("SEA error equation (Eq. 6.6): frequency response (dotted: unstable branch)", fontsize=9)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
-        fig.suptitle(title_of(stored))
-        return save_figure(fig, stored.store.plot_path("sea_frequency_response.png"))

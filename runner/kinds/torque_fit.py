@@ -13,7 +13,6 @@ is the finding. The claims files hold the same published numbers with their sour
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -23,11 +22,9 @@ from fmu_src.model import CableGeometry, PolynomialTorque
 
 from ..analysis.torque_fit import fit_basis, fit_cubic
 from ..backends import Trajectory
-from ..plots import MAX_LINES, axis_label, pyplot, save_figure
 from ..study.quantities import Q
 from ..study.schema import CableTorqueSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
-from ._actuator import title_of
+from . import NATIVE, CaseResult, Kind, register_kind
 from ._build import torque_law
 
 
@@ -64,6 +61,7 @@ def _r2(target: np.ndarray, model: np.ndarray) -> float:
 class TorqueFit(Kind):
     name = "torque_fit"
     Study = TorqueFitStudy
+    backends = NATIVE
 
     def run_case(self, case: TorqueFitStudy, backend: str | None = None) -> CaseResult:
         spec, h = case.torque, case.fit.half_range
@@ -103,31 +101,3 @@ class TorqueFit(Kind):
             scalar_units.update({"a_rel_diff": "1", "y_rel_diff": "1", "published_r2": "1",
                                  "published_rms_residual": "N*m"})
         return CaseResult(Trajectory(None, cols, units), scalars, scalar_units)
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        plt = pyplot()
-
-        cases = list(stored.ok_cases())[:MAX_LINES]
-        fig, (ax_t, ax_r, ax_k) = plt.subplots(1, 3, figsize=(16, 4.6), constrained_layout=True)
-        for n, (row, frame, units) in enumerate(cases):
-            colour, label = f"C{n % 10}", stored.label(row)
-            ax_t.plot(frame["delta"], frame["torque"], "-", color=colour, lw=1.4, label=f"cable law, {label}")
-            ax_t.plot(frame["delta"], frame["fit_torque"], "--", color=colour, lw=1.0,
-                      label=f"fit a={row['fit_a']:.4g}, y={row['fit_y']:.4g}, R²={row['r2']:.5f}")
-            if "published_torque" in frame:
-                ax_t.plot(frame["delta"], frame["published_torque"], ":", color=colour, lw=1.6,
-                          label=f"published a={row['published.a']:.4g}, y={row['published.y']:.4g}")
-            ax_r.plot(frame["delta"], frame["residual"], color=colour, lw=1.0, label=label)
-            ax_k.plot(frame["delta"], frame["stiffness"], "-", color=colour, lw=1.2, label=f"law, {label}")
-            ax_k.plot(frame["delta"], frame["fit_stiffness"], "--", color=colour, lw=0.9)
-        units = cases[0][2] if cases else {}
-        for ax, quantity, title in ((ax_t, "torque", "torque: law (solid), fit (dashed), published (dotted)"),
-                                    (ax_r, "residual", "law minus fit"),
-                                    (ax_k, "stiffness", "stiffness d tau/d delta: law (solid), fit (dashed)")):
-            ax.set_xlabel(axis_label("deflection delta", units.get("delta", "rad")))
-            ax.set_ylabel(axis_label(quantity, units.get(quantity)))
-            ax.set_title(title, fontsize=9)
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=6)
-        fig.suptitle(title_of(stored))
-        return [save_figure(fig, stored.store.plot_path("torque_fit.png"))]

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..compare.evaluate import ClaimResult
-from ..plots import MAX_LINES, axis_label, pyplot
+from ..plotting.common import MAX_LINES, axis_label, pyplot
 
 
 def series_overlay(result: ClaimResult, path: Path) -> Path | None:

@@ -1,4 +1,5 @@
-"""Figures drawn from stored results with matplotlib (Agg: no screen needed)."""
+"""What every figure shares: matplotlib on Agg, the saving resolution, axis labels, the title of a study,
+and the time series beside a phase portrait that several kinds draw."""
 
 from __future__ import annotations
 
@@ -24,6 +25,11 @@ def save_figure(fig, path: Path) -> Path:
     fig.savefig(path, dpi=110)
     pyplot().close(fig)
     return path
+
+
+def title_of(stored) -> str:
+    """The study's title, or its name when the file gives none."""
+    return stored.meta.get("title") or stored.meta.get("study", "")
 
 
 def axis_label(name: str, unit: str | None) -> str:
