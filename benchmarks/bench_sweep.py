@@ -6,12 +6,12 @@ w from 0.5 to 3.0 rad/s.
 
 Two shapes of the same work (4e6 RK4 steps per direction):
 - sweep: a quasi-static sweep, the state carried from each frequency to the next (what
-  steady_state.frequency_sweep does); the up and down sweeps are the batch (2 lanes);
+  forced.sweep.frequency_sweep does); the up and down sweeps are the batch (2 lanes);
 - lanes: the 200 frequencies x 2 starts (rest, and theta = 1.5 rad) as 400 independent cases
   advanced together (the shape in which a batched path can amortise per-step overhead).
 
 Methods: the native batched path (fmu_src.model.compiled, serial and on all threads; and the
-vectorised numpy RK4 of steady_state.integrate_periods), a hand-written compiled RK4 loop for
+vectorised numpy RK4 of forced.phase_integration.integrate_periods), a hand-written compiled RK4 loop for
 the same steps (one case at a time: the practical limit), and a per-case scipy solve_ivp
 DOP853 loop (rtol 1e-9, atol 1e-10; and at looser tolerances that match RK4's accuracy). The
 numpy path and solve_ivp are timed on a subset of points and extrapolated (printed as such).
@@ -30,7 +30,7 @@ from _common import best_of, machine, timed
 
 from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
 from fmu_src.model import compiled
-from runner.analysis.steady_state import integrate_periods
+from runner.analysis.forced.phase_integration import integrate_periods
 
 import numba
 from scipy.integrate import solve_ivp

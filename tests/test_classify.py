@@ -20,8 +20,9 @@ import numpy as np
 import pytest
 
 from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
-from runner.analysis.classify import response_label, run_forced, stroboscopic_period
-from runner.analysis.steady_state import integrate_periods
+from runner.analysis.classify import response_label, run_forced
+from runner.analysis.forced.poincare import stroboscopic_period
+from runner.analysis.forced.phase_integration import integrate_periods
 
 SPP = 128
 CASES = {  # name: (damping, a, y, forcing amplitude, frequency, initial state)

@@ -90,7 +90,7 @@ def test_compiled_converges_to_dop853_at_fourth_order(law):
 
 
 def test_forced_periods_equal_numpy_rk4_in_the_forcing_phase():
-    """The scheme of steady_state.integrate_periods, restated here with the numpy rk4_step (not
+    """The scheme of forced.phase_integration.integrate_periods, restated here with the numpy rk4_step (not
     called: integrate_periods itself is meant to use the compiled kernels)."""
     j = joint("polynomial", "exact")
     y0 = Y0[:, None, :] * np.array([1.0, -1.0])[None, :, None]  # batch (2, N): two starts per case

@@ -8,8 +8,9 @@ import pytest
 
 from fmu_src.model import CableTorque, Harmonic, PendulumJoint, PolynomialTorque, rk4_step
 from runner.analysis import hbm, mhbm
-from runner.analysis.lyapunov import restoring, tangent_stiffness
-from runner.analysis.steady_state import half_peak_to_peak, integrate_periods, measure_trajectory
+from fmu_src.model import restoring, tangent_stiffness
+from runner.analysis.forced.measures import half_peak_to_peak, measure_trajectory
+from runner.analysis.forced.phase_integration import integrate_periods
 
 I_THESIS = 748.199
 HARD = PendulumJoint(inertia=1.0, damping=0.0295, torque=PolynomialTorque(1373.4157 / I_THESIS, 1926.1543 / I_THESIS),

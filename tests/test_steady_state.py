@@ -1,4 +1,4 @@
-"""Steady-state measures, batched integration and frequency sweeps (runner.analysis.steady_state)."""
+"""Steady-state measures, batched integration and frequency sweeps (runner.analysis.forced)."""
 
 from dataclasses import replace
 
@@ -7,7 +7,9 @@ import pytest
 
 from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
 from runner.analysis import mhbm
-from runner.analysis.steady_state import frequency_sweep, half_peak_to_peak, integrate_periods, steady_state
+from runner.analysis.forced.measures import half_peak_to_peak, steady_state
+from runner.analysis.forced.phase_integration import integrate_periods
+from runner.analysis.forced.sweep import frequency_sweep
 
 LINEAR = PendulumJoint(inertia=1.0, damping=0.2, torque=PolynomialTorque(2.0, 0.0), forcing=Harmonic(0.3, 1.3))
 
@@ -126,7 +128,7 @@ def test_adaptive_settling_gives_each_case_of_a_batch_what_it_gets_alone(shoot):
 
 
 def test_shooting_finds_the_analytic_orbit_and_its_floquet_multiplier():
-    from runner.analysis.steady_state import shoot_orbit
+    from runner.analysis.forced.shooting import shoot_orbit
 
     amp, lag = _linear_response(LINEAR)
     w = LINEAR.forcing.frequency

@@ -9,6 +9,7 @@ from .errors import ModelParameterError
 from .forcing import BaseMotion, Harmonic
 from .gravity import GRAVITY_MODES, Gravity
 from .stepping import rk4_advance, rk4_grid, rk4_step
+from .stiffness import gravity_curvature, gravity_stiffness, restoring, tangent_stiffness
 from .systems import (
     BaseExcitation,
     ParallelElastic,
@@ -23,5 +24,6 @@ __all__ = [
     "BaseExcitation", "BaseMotion", "CableGeometry", "CableTorque", "GRAVITY_MODES", "Gravity",
     "Harmonic", "ModelParameterError", "ParallelElastic", "PendulumJoint", "PolynomialFit",
     "PolynomialTorque", "SeaErrorEquation", "SeriesElastic", "System", "TorqueLaw",
-    "can_stack", "fit_polynomial", "rk4_advance", "rk4_grid", "rk4_step", "stack",
+    "can_stack", "fit_polynomial", "gravity_curvature", "gravity_stiffness", "restoring", "rk4_advance",
+    "rk4_grid", "rk4_step", "stack", "tangent_stiffness",
 ]

@@ -18,7 +18,7 @@ Two entry points:
 - ``rk4_grid_batch``: states on an output grid, the fixed-step scheme of ``rk4_grid``
   (used by the native backend's ``simulate_batch``);
 - ``rk4_forced_periods``: whole forcing periods in the forcing phase tau = w t, the scheme
-  of ``runner.analysis.steady_state.integrate_periods`` (state carried by the caller).
+  of ``runner.analysis.forced.phase_integration.integrate_periods`` (state carried by the caller).
 """
 
 from __future__ import annotations
@@ -306,7 +306,7 @@ def rk4_forced_periods(joint: PendulumJoint, y0: np.ndarray, n_periods: int, ste
                        sample_every: int = 1, tau0: float = 0.0, threads: int | None = None) -> np.ndarray:
     """Whole forcing periods of a batched joint in the forcing phase tau = w t, compiled.
 
-    The scheme of ``steady_state.integrate_periods(method='rk4')``: RK4 steps of
+    The scheme of ``runner.analysis.forced.phase_integration.integrate_periods(method='rk4')``: RK4 steps of
     h = 2 pi / steps_per_period in tau, step i at tau0 + i h. y0 has shape (2, *batch)
     (or (2,) for all cases); batch is the joint's broadcast parameter shape (it may also
     come from y0). Returns samples every ``sample_every`` steps, shape (n_out, 2, *batch)

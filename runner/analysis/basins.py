@@ -1,7 +1,7 @@
 """Basins of attraction of one forcing case over a grid of initial conditions.
 
-All initial conditions advance together as one RK4 batch (forcing phase time, as in
-steady_state). After the transient, each one's last stroboscopic points give its
+All initial conditions advance together as one RK4 batch (forcing phase time,
+runner.analysis.forced). After the transient, each one's last stroboscopic points give its
 period (classify.stroboscopic_period); attractors are identified by their stroboscopic
 points: two initial conditions share an attractor when the last point of one lies
 within ``match_rtol`` (relative to the attractor size) of a point of the other's cycle.
@@ -18,7 +18,7 @@ import numpy as np
 from fmu_src.model import PendulumJoint
 
 from .classify import stroboscopic_period
-from .steady_state import integrate_periods
+from .forced.phase_integration import integrate_periods
 
 NOT_PERIODIC = -1
 DIVERGED = -2
@@ -32,7 +32,9 @@ class Attractor:
 
 
 @dataclass(frozen=True)
-class BasinMap:
+class Basins:
+    """Which attractor each initial condition of a grid ends on, and the attractors found."""
+
     theta0: np.ndarray  # (n_theta,)
     omega0: np.ndarray  # (n_omega,) initial angular velocities
     labels: np.ndarray  # (n_omega, n_theta) attractor index, NOT_PERIODIC or DIVERGED
@@ -41,7 +43,7 @@ class BasinMap:
 
 def basin_map(joint: PendulumJoint, theta0: np.ndarray, omega0: np.ndarray, transient_periods: int = 300,
               window_periods: int = 40, steps_per_period: int = 128, max_period: int = 8,
-              rtol: float = 1e-5, match_rtol: float = 1e-4, escape: float = 1e6) -> BasinMap:
+              rtol: float = 1e-5, match_rtol: float = 1e-4, escape: float = 1e6) -> Basins:
     """Which attractor each initial condition (theta0[i], omega0[j]) ends on, for a scalar joint.
 
     ``rtol``: periodicity test of each initial condition; ``match_rtol``: distance (relative
@@ -80,4 +82,4 @@ def basin_map(joint: PendulumJoint, theta0: np.ndarray, omega0: np.ndarray, tran
             periods.append(res.period)
             labels[i] = len(cycles) - 1
     attractors = [Attractor(points=c, period=p, count=n) for c, p, n in zip(cycles, periods, counts)]
-    return BasinMap(theta0=theta0, omega0=omega0, labels=labels.reshape(th.shape), attractors=attractors)
+    return Basins(theta0=theta0, omega0=omega0, labels=labels.reshape(th.shape), attractors=attractors)

@@ -15,36 +15,9 @@ import numpy as np
 
 from fmu_src.model import PendulumJoint
 
+from .forced.phase_integration import PhaseTrajectory, integrate_periods
+from .forced.poincare import PeriodResult, stroboscopic_period
 from .lyapunov import LyapunovEstimate, floquet_exponent, largest_lyapunov
-from .steady_state import Trajectory, integrate_periods
-
-
-@dataclass(frozen=True)
-class PeriodResult:
-    period: int | None  # None: not periodic up to max_period
-    mismatch: float  # max |P[n + p] - P[n]| / scale for the period found (or the best p tried)
-    scale: float  # attractor size used for the tolerance
-
-    @property
-    def label(self) -> str:
-        return f"period-{self.period}" if self.period is not None else "not periodic"
-
-
-def stroboscopic_period(points: np.ndarray, scale: float, max_period: int = 16, rtol: float = 1e-6) -> PeriodResult:
-    """Smallest p <= max_period with |P[n + p] - P[n]| <= rtol * scale for every n of ``points`` (n, 2)."""
-    points = np.asarray(points, dtype=float)
-    if points.shape[0] < 2 * max_period + 1:
-        raise ValueError(f"need at least {2 * max_period + 1} stroboscopic points for max_period={max_period}")
-    if not np.all(np.isfinite(points)):
-        return PeriodResult(None, np.inf, scale)
-    scale = float(scale) if scale > 0 else 1.0
-    best = (np.inf, None)
-    for p in range(1, max_period + 1):
-        mismatch = float(np.max(np.linalg.norm(points[p:] - points[:-p], axis=1))) / scale
-        if mismatch <= rtol:
-            return PeriodResult(p, mismatch, scale)
-        best = min(best, (mismatch, p), key=lambda b: b[0])
-    return PeriodResult(None, best[0], scale)
 
 
 @dataclass(frozen=True)
@@ -77,8 +50,8 @@ class ForcedRun:
     per case in flat (C) order.
     """
 
-    transient: Trajectory  # from y0, sampled every ``sample_every`` steps
-    window: Trajectory  # the classification window after the transient, every step
+    transient: PhaseTrajectory  # from y0, sampled every ``sample_every`` steps
+    window: PhaseTrajectory  # the classification window after the transient, every step
     periods: list[PeriodResult]
     settled_at: list[int | None]  # first stroboscopic index (from t = 0) from which the period repeats
     lyapunov: LyapunovEstimate | None

@@ -1,7 +1,7 @@
 """Largest Lyapunov exponent of a forced PendulumJoint by its variational equation.
 
 The trajectory and one tangent vector advance together (batched RK4 in the forcing
-phase, as in steady_state); the tangent vector is renormalised once per forcing
+phase, runner.analysis.forced); the tangent vector is renormalised once per forcing
 period and the logarithms of its growth are summed (Benettin et al. 1980). The
 exponent's convergence is judged from the running estimate at the ends of the last
 windows: "converged" when their spread is below ``atol + rtol |lambda|``. A case is
@@ -14,42 +14,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fmu_src.model import PendulumJoint, rk4_step
+from fmu_src.model import PendulumJoint
 
-from .steady_state import TWO_PI, _broadcast_state, batch_shape, forcing_frequency, phase_time_rhs
-
-
-def gravity_stiffness(joint: PendulumJoint, theta: np.ndarray) -> np.ndarray:
-    """d G / d theta of the joint's gravity torque (exact, Taylor or off)."""
-    g = joint.gravity
-    th = np.asarray(theta)
-    if g.mode == "exact":
-        return g.mgl * np.cos(th)
-    if g.mode == "taylor":
-        return g.mgl * (1.0 - 0.5 * th**2)
-    return np.zeros_like(th, dtype=float)
-
-
-def restoring(joint: PendulumJoint, theta: np.ndarray) -> np.ndarray:
-    """f(theta) = (tau(theta) + G(theta)) / I: the restoring acceleration."""
-    return (joint.torque.torque(theta) + joint.gravity.torque(theta)) / joint.inertia
-
-
-def tangent_stiffness(joint: PendulumJoint, theta: np.ndarray) -> np.ndarray:
-    """f'(theta) = (tau'(theta) + G'(theta)) / I, the coefficient of the variational equation."""
-    return (joint.torque.stiffness(theta) + gravity_stiffness(joint, theta)) / joint.inertia
-
-
-def variational_rhs(joint: PendulumJoint):
-    """rhs of (theta, omega, d_theta, d_omega): the joint and its linearisation along the trajectory."""
-
-    def rhs(t, y):
-        base = joint.rhs(t, y[:2])
-        k = tangent_stiffness(joint, y[0])
-        dacc = -(k * y[2] + joint.damping / joint.inertia * y[3])
-        return np.concatenate([base, y[3:4], dacc[None]], axis=0)
-
-    return rhs
+from .forced.phase_integration import (TWO_PI, batch_shape, broadcast_state, forcing_frequency, phase_time_rhs,
+                                      rk4_phase_steps)
+from .forced.variational import monodromy_rhs, variational_rhs
 
 
 @dataclass(frozen=True)
@@ -78,18 +47,16 @@ def largest_lyapunov(joint: PendulumJoint, y0: np.ndarray, transient_periods: in
     """
     omega = forcing_frequency(joint)
     shape = batch_shape(joint)
-    y = _broadcast_state(y0, shape)
+    y = broadcast_state(y0, shape)
     h = TWO_PI / steps_per_period
     base_rhs = phase_time_rhs(joint.rhs, omega)
-    for i in range(transient_periods * steps_per_period):
-        y = rk4_step(base_rhs, i * h, y, h)
+    y = rk4_phase_steps(base_rhs, y, transient_periods * steps_per_period, h)
     z = np.concatenate([y, np.ones((1,) + y.shape[1:]), np.zeros((1,) + y.shape[1:])], axis=0)
     z[2:] /= np.linalg.norm(z[2:], axis=0)
     rhs = phase_time_rhs(variational_rhs(joint), omega)
     logs = np.zeros((periods,) + y.shape[1:])
     for p in range(periods):
-        for i in range(steps_per_period):
-            z = rk4_step(rhs, (p * steps_per_period + i) * h, z, h)
+        z = rk4_phase_steps(rhs, z, steps_per_period, h, p * steps_per_period)
         norm = np.linalg.norm(z[2:], axis=0)
         logs[p] = np.log(norm)
         z[2:] /= norm
@@ -104,19 +71,6 @@ def largest_lyapunov(joint: PendulumJoint, y0: np.ndarray, transient_periods: in
                             running=running, final_state=z[:2])
 
 
-def monodromy_rhs(joint: PendulumJoint):
-    """rhs of (theta, omega, X11, X21, X12, X22): the joint and its fundamental matrix X (dX/dt = J X)."""
-
-    def rhs(t, y):
-        base = joint.rhs(t, y[:2])
-        k = tangent_stiffness(joint, y[0])
-        b0 = joint.damping / joint.inertia
-        return np.concatenate([base, y[3:4], -(k * y[2] + b0 * y[3])[None], y[5:6], -(k * y[4] + b0 * y[5])[None]],
-                              axis=0)
-
-    return rhs
-
-
 def floquet_exponent(joint: PendulumJoint, y0: np.ndarray, periods: np.ndarray, steps_per_period: int = 128
                      ) -> LyapunovEstimate:
     """Largest Lyapunov exponent of periodic orbits from their Floquet multipliers.
@@ -128,15 +82,14 @@ def floquet_exponent(joint: PendulumJoint, y0: np.ndarray, periods: np.ndarray, 
     """
     omega = forcing_frequency(joint)
     shape = batch_shape(joint)
-    y = _broadcast_state(y0, shape)
+    y = broadcast_state(y0, shape)
     p = np.broadcast_to(np.asarray(periods, dtype=int), y.shape[1:])
     h = TWO_PI / steps_per_period
     z = np.concatenate([y, np.ones((1,) + y.shape[1:]), np.zeros((2,) + y.shape[1:]), np.ones((1,) + y.shape[1:])])
     rhs = phase_time_rhs(monodromy_rhs(joint), omega)
     mono = np.empty((2, 2) + y.shape[1:])
     for n in range(1, int(p.max()) + 1):
-        for i in range(steps_per_period):
-            z = rk4_step(rhs, ((n - 1) * steps_per_period + i) * h, z, h)
+        z = rk4_phase_steps(rhs, z, steps_per_period, h, (n - 1) * steps_per_period)
         hit = p == n
         mono[..., hit] = z[2:].reshape((2, 2) + y.shape[1:])[..., hit]
     # z[2:4] = X e1 and z[4:6] = X e2, so mono[c, r] = X[r, c]: the transpose, same eigenvalues

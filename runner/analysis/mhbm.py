@@ -28,12 +28,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from fmu_src.model import PendulumJoint, rk4_step
+from fmu_src.model import PendulumJoint, restoring, tangent_stiffness
 
+from .forced.phase_integration import TWO_PI, rk4_phase_steps
 from .hbm import Fold
-from .lyapunov import restoring, tangent_stiffness
-
-TWO_PI = 2.0 * np.pi
 
 
 class HarmonicBalance:
@@ -147,8 +145,7 @@ class HarmonicBalance:
             return out
 
         h = TWO_PI / steps
-        for i in range(steps):
-            phi = rk4_step(rhs, i * h, phi, h)
+        phi = rk4_phase_steps(rhs, phi, steps, h)
         mono = np.stack([np.stack([phi[0], phi[2]], -1), np.stack([phi[1], phi[3]], -1)], -2)  # (m, 2, 2)
         return np.linalg.eigvals(mono)
 

@@ -29,7 +29,8 @@ import numpy as np
 from scipy.integrate import solve_ivp, trapezoid
 from scipy.optimize import newton
 
-from fmu_src.model import Gravity, ModelParameterError, ParallelElastic, PolynomialTorque, SeriesElastic, TorqueLaw
+from fmu_src.model import (ModelParameterError, ParallelElastic, PolynomialTorque, SeriesElastic, TorqueLaw,
+                           gravity_curvature, gravity_stiffness)
 
 # LSODA with the exact (scalar) Jacobian -k(e)/B for the SEA error ODE: it is stiff (k/B is
 # 270-4900 1/s for the Table 6.1 joints against the 1.8 rad/s motion), and an explicit
@@ -84,16 +85,6 @@ class PowerResult:
     dissipated: float  # J per cycle, integral of B * (relative velocity)^2
     stored_change: float  # J per cycle
     max_abs_error: float  # rad, max |theta_m - theta_p| in the window
-
-
-def gravity_slopes(gravity: Gravity, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """G'(theta) and G''(theta) of the model core's three gravity modes."""
-    th = np.asarray(theta, dtype=float)
-    if gravity.mode == "exact":
-        return gravity.mgl * np.cos(th), -gravity.mgl * np.sin(th)
-    if gravity.mode == "taylor":
-        return gravity.mgl * (1.0 - th**2 / 2.0), -gravity.mgl * th
-    return np.zeros_like(th), np.zeros_like(th)
 
 
 def _stiffness_slope(law: TorqueLaw, delta: np.ndarray) -> np.ndarray:
@@ -151,7 +142,7 @@ class SeaMotorSolution:
         """e, e', e'' at t; e' and e'' from the pendulum line and its time derivative."""
         s = self.system
         th, om, acc, jerk, snap = self.motion.derivatives(t)
-        g1, g2 = gravity_slopes(s.gravity, th)
+        g1, g2 = gravity_stiffness(s.gravity, th), gravity_curvature(s.gravity, th)
         e = self.error(t)
         k = s.torque.stiffness(e)
         drive_rate = s.inertia * jerk + g1 * om  # d/dt (I_p thp'' + G(thp))

@@ -2,10 +2,10 @@
 
 One case is one sweep at a fixed forcing frequency. The forcing amplitude steps through a
 grid upward and downward, the state carried from step to step (the two directions advance
-as one RK4 batch in forcing-phase time, runner.analysis.steady_state). At each amplitude
+as one RK4 batch in forcing-phase time, runner.analysis.forced.sweep.amplitude_sweep). At each amplitude
 the response settles for a stated number of periods, then ``record_periods`` stroboscopic
 points are kept and classified against the extent of the recorded trajectory
-(runner.analysis.classify.stroboscopic_period): a period-p
+(runner.analysis.forced.poincare.stroboscopic_period): a period-p
 response shows p points, a non-periodic one a cloud. No Lyapunov run here (forced_response
 gives the exponent of a single case).
 
@@ -22,10 +22,9 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from fmu_src.model import Harmonic, PendulumJoint
+from fmu_src.model import Harmonic
 
-from ..analysis.classify import stroboscopic_period
-from ..analysis.steady_state import integrate_periods
+from ..analysis.forced.sweep import amplitude_sweep
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, StateSpec, Strict, StudyBase
@@ -74,34 +73,6 @@ class AmplitudeSweepStudy(StudyBase):
     integration: AmplitudeIntegrationSpec = AmplitudeIntegrationSpec()
 
 
-def amplitude_sweep(joint: PendulumJoint, amplitudes: np.ndarray, y0: np.ndarray, spec: AmplitudeIntegrationSpec):
-    """Stroboscopic points (n_amp, record, 2, 2 directions) on ascending amplitudes, and periods (n_amp, 2)."""
-    n = amplitudes.size
-    state = np.stack([y0, y0], axis=1)
-    points = np.empty((n, spec.record_periods + 1, 2, 2))
-    extent = np.empty((n, 2))
-    for i in range(n):
-        pair = np.array([amplitudes[i], amplitudes[n - 1 - i]])
-        case = replace(joint, forcing=replace(joint.forcing, amplitude=pair))
-        settle = spec.initial_settle_periods if i == 0 else spec.settle_periods
-        with np.errstate(over="ignore", invalid="ignore"):
-            run = integrate_periods(case, state, settle, spec.steps_per_period, sample_every=spec.steps_per_period)
-            rec = integrate_periods(case, run.y[-1], spec.record_periods, spec.steps_per_period)
-        points[i] = rec.y[:: spec.steps_per_period]
-        extent[i] = np.max(np.ptp(rec.y, axis=0), axis=0)  # attractor size: the tolerance's scale
-        state = rec.y[-1]
-    points[:, :, :, 1] = points[::-1, :, :, 1]
-    extent[:, 1] = extent[::-1, 1]
-    periods = np.zeros((n, 2), dtype=int)
-    for i in range(n):
-        for d in range(2):
-            p = points[i, :, :, d]
-            scale = float(extent[i, d]) if np.isfinite(extent[i, d]) else 0.0
-            res = stroboscopic_period(p, scale, spec.max_period, spec.period_rtol)
-            periods[i, d] = res.period or 0
-    return points, periods
-
-
 @register_kind
 class AmplitudeSweep(Kind):
     name = "amplitude_sweep"
@@ -112,7 +83,10 @@ class AmplitudeSweep(Kind):
         base = pendulum(case.model)
         joint = replace(base, forcing=Harmonic(0.0, case.frequency, case.phase))
         amps = np.linspace(case.amplitudes.start, case.amplitudes.stop, case.amplitudes.num)
-        points, periods = amplitude_sweep(joint, amps, initial_state(case.initial), case.integration)
+        spec = case.integration
+        points, periods = amplitude_sweep(joint, amps, initial_state(case.initial), spec.steps_per_period,
+                                          spec.initial_settle_periods, spec.settle_periods, spec.record_periods,
+                                          spec.max_period, spec.period_rtol)
         n, m = points.shape[:2]
         cols: dict[str, list] = {"direction": [], "forcing_amplitude": [], "period": [], "theta": [], "omega": []}
         for d, name in enumerate(("up", "down")):

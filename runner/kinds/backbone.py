@@ -21,10 +21,9 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from fmu_src.model import PolynomialTorque
+from fmu_src.model import PolynomialTorque, tangent_stiffness
 
 from ..analysis import hbm, mhbm
-from ..analysis.lyapunov import tangent_stiffness
 from ..backends import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, Strict, StudyBase

@@ -56,7 +56,7 @@ class BasinMapStudy(StudyBase):
 
 
 @register_kind
-class BasinMap(Kind):
+class BasinMapKind(Kind):
     name = "basin_map"
     Study = BasinMapStudy
     backends = NATIVE

@@ -1,7 +1,7 @@
 """One harmonically forced case: time series, phase portrait, stroboscopic section, period and chaos.
 
 I th'' + B th' + G(th) + tau(th) = T cos(w t + phase) from a given initial state. The
-integration runs in the forcing phase (runner.analysis.steady_state: fixed-step RK4, a
+integration runs in the forcing phase (runner.analysis.forced: fixed-step RK4, a
 whole number of steps per forcing period), through a stated transient, then a window in
 which the stroboscopic (Poincare) points give the period (runner.analysis.classify) and
 the steady amplitude and phase are measured, then a variational run for the largest
@@ -21,7 +21,8 @@ from pydantic import Field, model_validator
 from fmu_src.model import PendulumJoint, can_stack, stack
 
 from ..analysis.classify import ForcedRun, response_label, run_forced
-from ..analysis.steady_state import TWO_PI, Trajectory as PhaseTrajectory, measure_trajectory
+from ..analysis.forced.measures import measure_trajectory
+from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory
 from ..backends.base import Trajectory, trajectory_from_states
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
 from . import NATIVE, BatchedKind, CaseResult, check_backend, register_kind

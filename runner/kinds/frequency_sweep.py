@@ -1,7 +1,7 @@
 """Steady-state frequency response from time integration, swept up and down, beside harmonic balance.
 
 One case is one sweep: the forcing frequency steps through a grid upward and downward,
-the state carried from each frequency to the next (runner.analysis.steady_state.
+the state carried from each frequency to the next (runner.analysis.forced.sweep.
 frequency_sweep: both directions, and every case of a study, advance as one RK4 batch).
 At each frequency the response settles (adaptively, to a stated tolerance, at most a
 stated number of periods; the carried state is first moved along the branch by a secant
@@ -24,10 +24,10 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from fmu_src.model import CableTorque, Harmonic, PendulumJoint, can_stack, stack
+from fmu_src.model import CableTorque, Harmonic, PendulumJoint, can_stack, stack, tangent_stiffness
 
 from ..analysis import hbm
-from ..analysis.steady_state import FrequencySweep, frequency_sweep
+from ..analysis.forced.sweep import FrequencySweep, frequency_sweep
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, StateSpec, Strict, StudyBase
@@ -294,8 +294,6 @@ class FrequencySweepKind(BatchedKind):
 
 def _linear_natural_frequency(joint: PendulumJoint) -> float:
     """sqrt((tau'(0) + G'(0)) / I): the small-amplitude natural frequency (any torque law)."""
-    from ..analysis.lyapunov import tangent_stiffness
-
     k = float(tangent_stiffness(joint, np.array(0.0)))
     return float(np.sqrt(k)) if k > 0 else float("nan")
 

@@ -29,15 +29,13 @@ from pydantic import Field
 from fmu_src.model import PolynomialTorque
 
 from ..analysis import hbm, mhbm
-from ..analysis.steady_state import Trajectory as PhaseTrajectory
-from ..analysis.steady_state import half_peak_to_peak, integrate_periods, measure_trajectory, settle_index
-from ..backends import DivergenceError, Trajectory
+from ..analysis.forced.measures import half_peak_to_peak, measure_trajectory
+from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory
+from ..analysis.forced.settling import integrate_until_repeating
+from ..backends import Trajectory
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
 from . import NATIVE, CaseResult, Kind, register_kind
 from ._build import pendulum
-
-TWO_PI = 2.0 * np.pi
-
 
 class IntegrationSpec(Strict):
     """How the reference integration runs and when its transient counts as over."""
@@ -69,34 +67,6 @@ class HbmVsTimeStudy(StudyBase):
     integration: IntegrationSpec = IntegrationSpec()
     thesis_window_periods: int = Field(5, ge=1, le=1000,
                                        description="periods from t = 0 of the thesis-style comparison with A cos(w t)")
-
-
-def _integrate_until_settled(joint, y0: np.ndarray, spec: IntegrationSpec):
-    """Whole periods from y0 at phase 0; returns (tau, y (n, 2), transient periods, settled)."""
-    spp, taus, ys = spec.steps_per_period, [], []
-    state, done = np.asarray(y0, dtype=float), 0
-    needed = (spec.transient_periods or 0) + spec.measure_periods
-    while True:
-        n = spec.chunk_periods if spec.transient_periods is None else needed - done
-        n = max(1, min(n, spec.max_periods - done))
-        traj = integrate_periods(joint, state, n, spp, method=spec.method, rtol=spec.rtol, atol=spec.atol,
-                                 tau0=TWO_PI * done)
-        if not np.all(np.isfinite(traj.y)) or np.max(np.abs(traj.y[:, 0])) > 1e3:
-            raise DivergenceError(f"the integration left |theta| <= 1e3 rad within {done + n} periods")
-        taus.append(traj.tau if not taus else traj.tau[1:])
-        ys.append(traj.y if not ys else traj.y[1:])
-        done, state = done + n, traj.y[-1]
-        y = np.concatenate(ys)
-        if spec.transient_periods is not None:
-            if done >= needed:
-                return np.concatenate(taus), y, spec.transient_periods, True
-            continue
-        strobe = y[::spp]
-        idx = settle_index(strobe, spec.settle_tol * float(np.max(np.ptp(y, axis=0)) or 1.0))
-        if idx is not None and done - idx >= spec.measure_periods:
-            return np.concatenate(taus), y, idx, True
-        if done >= spec.max_periods:  # not settled: measure the last periods anyway, and say so
-            return np.concatenate(taus), y, done - spec.measure_periods, False
 
 
 def _one_term(co: hbm.DuffingCoefficients | None, omega: float) -> tuple[np.ndarray, np.ndarray]:
@@ -155,7 +125,9 @@ class HbmVsTime(Kind):
 
         spec = case.integration
         spp = spec.steps_per_period
-        tau, y, skip, settled = _integrate_until_settled(joint, y0, spec)
+        tau, y, skip, settled = integrate_until_repeating(
+            joint, y0, spec.steps_per_period, spec.measure_periods, spec.transient_periods, spec.chunk_periods,
+            spec.max_periods, spec.settle_tol, spec.method, spec.rtol, spec.atol)
         n_per = (len(tau) - 1) // spp
         start = (n_per - spec.measure_periods) * spp
         tail = PhaseTrajectory(tau=tau[start:] - tau[start], omega=np.asarray(omega), y=y[start:])

@@ -14,7 +14,7 @@ phase plane of Fig. 6.6). ``analysis: frequency_response`` (error equation only)
 that Eq. 6.6 divided by I_m + I_p is a driven Duffing oscillator,
 I_eff e'' + B e' + tau(e) = (I_p / (I_m + I_p)) T_m cos(w t) with I_eff = I_m I_p / (I_m + I_p),
 and evaluates its one-term harmonic balance (runner.analysis.hbm) on a frequency grid;
-``integrate: true`` adds a time-integrated sweep up and down (runner.analysis.steady_state)
+``integrate: true`` adds a time-integrated sweep up and down (runner.analysis.forced.sweep)
 as an independent check of the curve and of jumps.
 """
 
@@ -29,7 +29,7 @@ from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
 
 from ..analysis import hbm
 from ..analysis.power import invert_torque
-from ..analysis.steady_state import frequency_sweep
+from ..analysis.forced.sweep import frequency_sweep
 from ..backends import Trajectory, get_backend
 from ..study.quantities import Q
 from ..study.schema import SimulationSpec, Strict, StudyBase

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.steady_state import TWO_PI
+from ..analysis.forced.phase_integration import TWO_PI
 from ..store import StoredStudy
 from . import plots
 from .common import axis_label, pyplot, save_figure, title_of

@@ -1,0 +1,13 @@
+"""Forced-dynamics numerics of a PendulumJoint driven by T cos(w t + phase), one module per algorithm.
+
+- ``phase_integration``: whole forcing periods in the forcing phase tau = w t (batched RK4 or DOP853)
+- ``poincare``: stroboscopic (Poincare) points, when they repeat, how far they are from the orbit
+- ``measures``: steady-state measures of a settled response (amplitude, first harmonic, phase)
+- ``variational``: the joint with its tangent vector or fundamental matrix (Lyapunov, Floquet, Newton)
+- ``shooting``: Newton shooting on the stroboscopic map (the period-1 orbit next to a state)
+- ``settling``: integrate until the transient is over (fixed, adaptive, shooting, until repeating)
+- ``sweep``: quasi-static up/down sweeps of the forcing frequency or amplitude, the state carried
+
+Harmonic balance and its arclength continuation are in runner.analysis.hbm / mhbm; Lyapunov
+exponents in runner.analysis.lyapunov.
+"""

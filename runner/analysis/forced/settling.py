@@ -1,0 +1,103 @@
+"""Integrate a forced response until its transient is over.
+
+Light damping makes plain settling slow (the transient decays as exp(-B t / 2I)). ``settle``
+integrates a fixed number of periods or, adaptively, until the extrapolated distance to the
+orbit is small, optionally finishing by Newton shooting; each lane of a batch stops at its own
+criterion. ``integrate_until_repeating`` keeps every sample and stops once the stroboscopic
+points repeat (for kinds that store the whole run).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fmu_src.model import PendulumJoint
+
+from ...backends.base import DivergenceError
+from .phase_integration import TWO_PI, Method, integrate_periods
+from .poincare import scaled_strobe, settle_index, settle_residual
+from .shooting import SHOOT_TOL, shoot_step
+
+
+def settle(case: PendulumJoint, state: np.ndarray, omega: np.ndarray, cap: int, steps_per_period: int,
+           method: Method, rtol: float, atol: float, settle_tol: float | None, check_every: int,
+           scale: np.ndarray, shoot: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Integrate up to ``cap`` periods (fixed, or until settle_residual < settle_tol); returns state, periods, residual.
+
+    Per lane: a lane that meets its criterion is frozen (its state, periods and residual are
+    kept) while the others go on, so each lane ends where it would have ended alone. Its
+    result is then the same in any batch: with any number of workers, in any chunk, on resume.
+
+    With ``shoot``, a Newton shooting step (``shoot_orbit``) tries to finish each lane's
+    transient, on the carried state first and after each chunk: accepted only where it
+    converges to a stable orbit (all Floquet multipliers inside the unit circle) within
+    ``SHOOT_REACH`` of the amplitude from the state, so it only shortens a transient towards
+    the orbit the state is already next to; a jump to another branch is made by integration.
+    """
+    chunk = cap if settle_tol is None else max(3, int(check_every))
+    lanes = state.shape[1:]
+    done, resid = np.zeros(lanes, dtype=int), np.full(lanes, np.inf)  # a frozen lane's done stops growing
+    shooting = shoot and settle_tol is not None and method == "rk4"
+    closed = np.zeros(state.shape[1:], dtype=bool)  # lanes whose orbit Newton has closed (shooting only)
+    if shooting and np.all(np.isfinite(scale)):  # after the first frequency: the carried state may be close already
+        state, closed = shoot_step(case, state, omega, steps_per_period, scale, closed)
+
+    def settled() -> np.ndarray:
+        # with shooting only a closed orbit counts: just past a fold the flow lingers by the ghost of the lost
+        # orbit, where the stroboscopic steps shrink for a while and the plain estimate would stop too early
+        if shooting:
+            return closed
+        return resid <= settle_tol if settle_tol is not None else np.zeros(lanes, dtype=bool)
+
+    while done.max() < cap and np.any(active := ~settled()):  # the lanes still active have done the most
+        k = min(chunk, cap - int(done.max()))
+        run = integrate_periods(case, state, k, steps_per_period, sample_every=steps_per_period, method=method,
+                                rtol=rtol, atol=atol)
+        state, done = np.where(active, run.y[-1], state), done + k * active
+        size = np.where(np.isfinite(scale), scale, np.linalg.norm(scaled_strobe(run.y[-1:], omega)[0], axis=0))
+        size = np.maximum(size, 1e-300)
+        if run.y.shape[0] >= 3:
+            resid = np.where(active, settle_residual(run.y, omega, size), resid)
+        if shooting:
+            closed |= ~np.all(np.isfinite(state), axis=0)  # escaped lanes stay NaN; nothing to settle
+            state, closed = shoot_step(case, state, omega, steps_per_period, size, closed)
+    if shooting:
+        resid = np.where(closed, SHOOT_TOL, resid)
+    return state, done, resid
+
+
+def integrate_until_repeating(joint: PendulumJoint, y0: np.ndarray, steps_per_period: int, measure_periods: int,
+                              transient_periods: int | None, chunk_periods: int, max_periods: int, settle_tol: float,
+                              method: Method = "rk4", rtol: float = 1e-12, atol: float = 1e-12,
+                              escape: float = 1e3) -> tuple[np.ndarray, np.ndarray, int, bool]:
+    """Whole periods of one case from y0 at phase 0, every sample kept; returns (tau, y (n, 2), transient, settled).
+
+    With ``transient_periods`` the run is that many periods plus ``measure_periods``. Otherwise
+    it goes on in chunks of ``chunk_periods`` until the stroboscopic points repeat
+    (``settle_index`` to ``settle_tol`` times the response range) with ``measure_periods`` after
+    that, at most ``max_periods``: not settled by then, the last periods are measured and
+    ``settled`` is False. |theta| beyond ``escape`` (or a non-finite state) raises DivergenceError.
+    """
+    spp, taus, ys = steps_per_period, [], []
+    state, done = np.asarray(y0, dtype=float), 0
+    needed = (transient_periods or 0) + measure_periods
+    while True:
+        n = chunk_periods if transient_periods is None else needed - done
+        n = max(1, min(n, max_periods - done))
+        traj = integrate_periods(joint, state, n, spp, method=method, rtol=rtol, atol=atol, tau0=TWO_PI * done)
+        if not np.all(np.isfinite(traj.y)) or np.max(np.abs(traj.y[:, 0])) > escape:
+            raise DivergenceError(f"the integration left |theta| <= {escape:g} rad within {done + n} periods")
+        taus.append(traj.tau if not taus else traj.tau[1:])
+        ys.append(traj.y if not ys else traj.y[1:])
+        done, state = done + n, traj.y[-1]
+        y = np.concatenate(ys)
+        if transient_periods is not None:
+            if done >= needed:
+                return np.concatenate(taus), y, transient_periods, True
+            continue
+        strobe = y[::spp]
+        idx = settle_index(strobe, settle_tol * float(np.max(np.ptp(y, axis=0)) or 1.0))
+        if idx is not None and done - idx >= measure_periods:
+            return np.concatenate(taus), y, idx, True
+        if done >= max_periods:  # not settled: measure the last periods anyway, and say so
+            return np.concatenate(taus), y, done - measure_periods, False

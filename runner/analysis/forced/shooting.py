@@ -1,0 +1,66 @@
+"""Newton shooting on the stroboscopic map: the period-1 orbit next to a state, with its Floquet multipliers.
+
+Used by adaptive settling to finish a transient where that is safe: only a stable orbit, only
+within SHOOT_REACH of the amplitude from the state (a jump to another branch is left to
+integration), closed to SHOOT_TOL (quadratic convergence tells a fixed point from a fold's ghost).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fmu_src.model import PendulumJoint
+
+from .phase_integration import TWO_PI, phase_time_rhs, rk4_phase_steps
+from .poincare import scaled_strobe
+from .variational import monodromy_rhs
+
+SHOOT_REACH = 0.25  # largest Newton correction accepted, relative to the amplitude (stable orbits only)
+# Newton must close the orbit to this (relative): a true fixed point gets there quadratically, while just past a
+# fold the map keeps a "ghost" where |Phi(P) - P| is small but not zero, which a loose tolerance would accept
+SHOOT_TOL = 1e-8
+
+
+def shoot_orbit(joint: PendulumJoint, state: np.ndarray, omega: np.ndarray, steps_per_period: int, tol: float,
+                scale: np.ndarray, max_iter: int = 6) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Newton on the stroboscopic map P -> Phi(P) from ``state``: the period-1 orbit nearest it, per lane.
+
+    Each iteration integrates one period of the joint with its fundamental matrix (the
+    RK4 variational step is the exact Jacobian of the RK4 map, so Newton converges
+    quadratically to the map's fixed point). Returns (P, converged, max |Floquet
+    multiplier|); a lane converged when |Phi(P) - P| (scaled strobe norm) <= tol * scale.
+    """
+    p = np.array(state, dtype=float, copy=True)
+    lanes = p.shape[1:]
+    rhs = phase_time_rhs(monodromy_rhs(joint), omega)
+    h = TWO_PI / steps_per_period
+    ones, zeros = np.ones((1,) + lanes), np.zeros((1,) + lanes)
+    converged = np.zeros(lanes, dtype=bool)
+    mult = np.full(lanes, np.inf)
+    for _ in range(max_iter):
+        z = np.concatenate([p, ones, zeros, zeros, ones])
+        z = rk4_phase_steps(rhs, z, steps_per_period, h)
+        f = z[:2] - p
+        m = np.stack([z[2:4], z[4:6]], axis=1)  # m[r, c] = X[r, c]: columns X e1, X e2
+        mats = np.moveaxis(m.reshape(2, 2, -1), -1, 0)
+        ok = np.all(np.isfinite(mats), axis=(1, 2))
+        with np.errstate(invalid="ignore"):
+            mult = np.where(ok, np.max(np.abs(np.linalg.eigvals(np.where(ok[:, None, None], mats, 0.0))), axis=1),
+                            np.inf).reshape(lanes)
+        err = np.linalg.norm(scaled_strobe(f[None], omega)[0], axis=0) / scale
+        converged = err <= tol
+        if np.all(converged | ~np.isfinite(err)):
+            break
+        jac = np.where(ok[:, None, None], mats - np.eye(2), np.eye(2))
+        step = np.linalg.solve(jac, -np.where(ok, f.reshape(2, -1), 0.0).T[..., None])[..., 0].T.reshape(p.shape)
+        p = np.where(converged, p, p + step)
+    return p, converged, mult
+
+
+def shoot_step(case: PendulumJoint, state: np.ndarray, omega: np.ndarray, steps_per_period: int, size: np.ndarray,
+               closed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Replace each open lane's state by its Newton orbit where that is stable and within SHOOT_REACH of it."""
+    orbit, conv, mult = shoot_orbit(case, state, omega, steps_per_period, SHOOT_TOL, size)
+    reach = np.linalg.norm(scaled_strobe((orbit - state)[None], omega)[0], axis=0) / size
+    take = ~closed & conv & (mult < 1.0) & (reach <= SHOOT_REACH)
+    return np.where(take, orbit, state), closed | take
