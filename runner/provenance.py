@@ -26,11 +26,17 @@ def file_sha256(path: Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+# The code that computes a case: the model core, the FMU sources, the backends, the study kinds and the
+# analysis numerics. Not the plotting layer, the reports, the comparison or the runner around them: a change
+# there alters no number in a case file, so it must not rerun cached cases (tests/test_case_key_scope.py).
+CASE_CODE = ("fmu_src/model", "fmu_src/fmu", "runner/backends", "runner/kinds", "runner/analysis")
+
+
 @lru_cache(maxsize=1)
 def code_checksum() -> str:
-    """Hash of the physics, FMU and integration code; part of every case key, so a code change reruns cases."""
+    """Hash of the code in CASE_CODE; part of every case key, so a change of that code reruns cases."""
     h = hashlib.sha256()
-    for folder in ("fmu_src/model", "fmu_src/fmu", "runner/backends", "runner/kinds", "runner/analysis"):
+    for folder in CASE_CODE:
         for path in sorted(p for p in (ROOT / folder).rglob("*") if p.suffix in (".py", ".c", ".h")):
             h.update(path.relative_to(ROOT).as_posix().encode())
             h.update(path.read_bytes())

@@ -18,7 +18,7 @@ from scipy.integrate import trapezoid
 
 from fmu_src.model import Gravity, PendulumJoint, PolynomialTorque
 from runner.analysis.identification import synthetic_record
-from runner.analysis.torque_fit import THESIS_CASES
+from runner.analysis.cable_fit import THESIS_CASES
 from runner.claims import REFERENCE_DIR, load_claims
 from runner.cli import main
 from runner.kinds import study_adapter

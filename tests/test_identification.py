@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 
 from fmu_src.model import Gravity, PendulumJoint, PolynomialTorque
-from runner.analysis.identification import identify_damping, nrmse_fit_percent, read_series, simulate_free_vibration
+from runner.analysis.identification import identify_damping, nrmse_fit_percent, read_angle_record, simulate_free_vibration
 
 # Thesis Table 3.1 pendulum with the Table 5.2 joint, B = 22 N*mm*s/rad, in SI.
 I, B, A, Y = 748.199e-6, 22e-3, 6.6000619, 51.3427229
@@ -55,7 +55,7 @@ def test_read_series_round_trip(tmp_path, suffix):
     frame = pd.DataFrame({"time": TIME[:50], "theta": np.cos(TIME[:50])})
     path = tmp_path / f"free{suffix}"
     frame.to_csv(path, index=False) if suffix == ".csv" else frame.to_parquet(path)
-    t, th = read_series(path)
+    t, th = read_angle_record(path)
     np.testing.assert_allclose(t, frame["time"], rtol=1e-15)
     np.testing.assert_allclose(th, frame["theta"], rtol=1e-15)
 
@@ -64,7 +64,7 @@ def test_read_series_names_missing_column(tmp_path):
     path = tmp_path / "bad.csv"
     pd.DataFrame({"t": [0.0], "theta": [0.0]}).to_csv(path, index=False)
     with pytest.raises(ValueError, match="time"):
-        read_series(path)
+        read_angle_record(path)
 
 
 @pytest.mark.slow

@@ -1,4 +1,4 @@
-"""Cable-law polynomial fits (runner.analysis.torque_fit; thesis Ch. 2, Fig. 3.7B, Tables 4.2/5.2/6.1)."""
+"""Cable-law polynomial fits (runner.analysis.cable_fit; thesis Ch. 2, Fig. 3.7B, Tables 4.2/5.2/6.1)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fmu_src.model import CableGeometry, CableTorque, PolynomialTorque
-from runner.analysis.torque_fit import (THESIS_CASES, fit_basis, fit_cubic, sign_change_pretension,
+from runner.analysis.cable_fit import (THESIS_CASES, fit_basis, fit_cubic, sign_change_pretension,
                                         thesis_implied_basis, thesis_table, torque_curve)
 
 K = 2800.0  # N/m (2.8 N/mm)

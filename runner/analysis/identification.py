@@ -145,7 +145,7 @@ def identify_damping(time: np.ndarray, theta: np.ndarray, inertia: float, a: flo
                                 float(np.sqrt(s2)), sim, bool(opt.success), str(opt.message), cov)
 
 
-def read_series(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
+def read_angle_record(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     """(time [s], theta [rad]) from a CSV or Parquet file with columns ``time`` and ``theta``.
 
     Read by runner.compare.reference.read_table, the project's reader of measured data:

@@ -18,7 +18,7 @@ from typing import Literal
 
 from pydantic import Field, ValidationInfo, field_validator
 
-from ..analysis.identification import identify_damping, read_series
+from ..analysis.identification import identify_damping, read_angle_record
 from ..backends import Trajectory
 from ..paths import ROOT
 from ..study.quantities import Q
@@ -84,7 +84,7 @@ class DampingIdentification(Kind):
 
     def run_case(self, case: DampingIdentificationStudy, backend: str | None = None) -> CaseResult:
         path = data_path(case.data)
-        time, theta = read_series(path)
+        time, theta = read_angle_record(path)
         m = case.model
         res = identify_damping(time, theta, m.inertia, m.torque.a, m.torque.y, gravity(m.gravity),
                                fit_stiffness=case.fit.parameters == "B_a_y", b0=m.damping_guess or None,

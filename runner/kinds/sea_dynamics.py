@@ -62,7 +62,7 @@ class SeaInitialSpec(Strict):
     omega: Q("rad/s", "initial pendulum velocity (two_inertia)") = 0.0
 
 
-class FrequencyGridSpec(Strict):
+class SeaFrequencyGridSpec(Strict):
     """Frequencies of the response curve, and the optional time-integrated check."""
 
     start: Q("rad/s", "lowest frequency", gt=0)
@@ -91,7 +91,7 @@ class SeaDynamicsStudy(StudyBase):
     motor_torque: MotorTorqueSpec = MotorTorqueSpec()
     initial: SeaInitialSpec = SeaInitialSpec()
     simulation: SimulationSpec | None = None
-    frequency_response: FrequencyGridSpec | None = None
+    frequency_response: SeaFrequencyGridSpec | None = None
 
     @model_validator(mode="after")
     def _sections(self):

@@ -20,7 +20,7 @@ from pydantic import Field
 
 from fmu_src.model import CableGeometry, PolynomialTorque
 
-from ..analysis.torque_fit import fit_basis, fit_cubic
+from ..analysis.cable_fit import fit_basis, fit_cubic
 from ..backends import Trajectory
 from ..study.quantities import Q
 from ..study.schema import CableTorqueSpec, Strict, StudyBase
