@@ -28,7 +28,7 @@ from ..analysis.forced.sweep import amplitude_sweep
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, StateSpec, Strict, StudyBase
-from . import NATIVE, CaseResult, Kind, register_kind
+from . import NATIVE, CaseResult, Kind, Scalars, register_kind
 from ._build import initial_state, pendulum
 
 
@@ -97,12 +97,12 @@ class AmplitudeSweep(Kind):
             cols["omega"].append(points[:, :, 1, d].ravel())
         table = {"direction": np.array(cols["direction"])}
         table.update({k: np.concatenate(cols[k]) for k in ("forcing_amplitude", "period", "theta", "omega")})
-        scalars = {}
+        s = Scalars()
         for d, name in enumerate(("up", "down")):
             not_one = np.flatnonzero(periods[:, d] != 1)
-            scalars[f"first_amplitude_not_period1_{name}"] = float(amps[not_one[0]]) if not_one.size else float("nan")
-            scalars[f"max_period_found_{name}"] = int(periods[:, d].max())
-            scalars[f"not_periodic_points_{name}"] = int(np.sum(periods[:, d] == 0))
+            s.put(f"first_amplitude_not_period1_{name}", float(amps[not_one[0]]) if not_one.size else float("nan"),
+                  "N*m")
+            s.put(f"max_period_found_{name}", int(periods[:, d].max()))
+            s.put(f"not_periodic_points_{name}", int(np.sum(periods[:, d] == 0)))
         units = {"forcing_amplitude": "N*m", "theta": "rad", "omega": "rad/s", "period": "1"}
-        return CaseResult(Trajectory(None, table, units), scalars,
-                          {"first_amplitude_not_period1_up": "N*m", "first_amplitude_not_period1_down": "N*m"})
+        return CaseResult.of(Trajectory(None, table, units), s)

@@ -17,7 +17,7 @@ from ..analysis.basins import DIVERGED, NOT_PERIODIC, basin_map
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import HarmonicSpec, JointSpec, Strict, StudyBase
-from . import NATIVE, CaseResult, Kind, register_kind
+from . import NATIVE, CaseResult, Kind, Scalars, register_kind
 from ._build import pendulum
 
 
@@ -71,13 +71,14 @@ class BasinMapKind(Kind):
         th, om = np.meshgrid(res.theta0, res.omega0)
         table = {"theta0": th.ravel(), "omega0": om.ravel(), "label": res.labels.ravel()}
         total = res.labels.size
-        scalars = {"attractors": len(res.attractors),
-                   "attractor_periods": ",".join(str(a.period) for a in res.attractors),
-                   "attractor_shares": ",".join(f"{a.count / total:.4f}" for a in res.attractors),
-                   "largest_basin_share": max((a.count for a in res.attractors), default=0) / total,
-                   "not_periodic_share": float(np.mean(res.labels == NOT_PERIODIC)),
-                   "escaped_share": float(np.mean(res.labels == DIVERGED))}
+        s = Scalars()
+        s.put("attractors", len(res.attractors))
+        s.put("attractor_periods", ",".join(str(a.period) for a in res.attractors))
+        s.put("attractor_shares", ",".join(f"{a.count / total:.4f}" for a in res.attractors))
+        s.put("largest_basin_share", max((a.count for a in res.attractors), default=0) / total)
+        s.put("not_periodic_share", float(np.mean(res.labels == NOT_PERIODIC)))
+        s.put("escaped_share", float(np.mean(res.labels == DIVERGED)))
         for k, a in enumerate(res.attractors[:4]):
-            scalars[f"attractor{k}_theta"] = float(a.points[-1, 0])
-            scalars[f"attractor{k}_omega"] = float(a.points[-1, 1])
-        return CaseResult(Trajectory(None, table, {"theta0": "rad", "omega0": "rad/s"}), scalars, {})
+            s.put(f"attractor{k}_theta", float(a.points[-1, 0]))
+            s.put(f"attractor{k}_omega", float(a.points[-1, 1]))
+        return CaseResult.of(Trajectory(None, table, {"theta0": "rad", "omega0": "rad/s"}), s)

@@ -25,7 +25,7 @@ from ..analysis.forced.measures import measure_trajectory
 from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory
 from ..backends.base import Trajectory, trajectory_from_states
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
-from . import NATIVE, BatchedKind, CaseResult, check_backend, register_kind
+from . import NATIVE, BatchedKind, CaseResult, Scalars, check_backend, register_kind
 from ._build import initial_state, pendulum
 
 
@@ -67,13 +67,6 @@ class ForcedResponseStudy(StudyBase):
         return self
 
 
-SCALAR_UNITS = {
-    "amplitude": "rad", "first_harmonic": "rad", "phase": "rad", "mean": "rad", "period": "1", "max_period": "1",
-    "period_mismatch": "1", "lyapunov_exponent": "1/s", "lyapunov_spread": "1/s", "transient_periods": "1",
-    "settled_at_period": "1", "strobe_theta": "rad", "strobe_omega": "rad/s",
-}
-
-
 def lane_states(y: np.ndarray, lane: int) -> np.ndarray:
     """States (n, 2) of case ``lane`` (flat index) of a batched series (n, 2, *batch)."""
     return y.reshape(y.shape[:2] + (-1,))[:, :, lane]
@@ -84,32 +77,40 @@ def lane_omega(run: ForcedRun, lane: int) -> float:
     return float(np.broadcast_to(w.omega, w.y.shape[2:]).reshape(-1)[lane]) if np.ndim(w.omega) else float(w.omega)
 
 
-def forced_scalars(run: ForcedRun, lane: int, forcing_phase: float, spec: ForcedIntegrationSpec) -> dict:
-    """Manifest scalars of case ``lane`` (flat index) of a ForcedRun."""
+def forced_scalars(run: ForcedRun, lane: int, forcing_phase: float, spec: ForcedIntegrationSpec) -> Scalars:
+    """Manifest scalars of case ``lane`` (flat index) of a ForcedRun, each with its unit."""
     w = run.window
     omega, y = lane_omega(run, lane), lane_states(w.y, lane)
     m = measure_trajectory(PhaseTrajectory(w.tau, omega, y), run.steps_per_period, forcing_phase)
     per = run.periods[lane]
     lyap = run.lyapunov
     idx = (np.unravel_index(lane, np.shape(lyap.exponent)) if lyap is not None and np.ndim(lyap.exponent) else ())
-    out = {
-        "amplitude": float(m.amplitude), "first_harmonic": float(m.first_harmonic), "phase": float(m.phase),
-        "mean": float(m.mean), "period": per.period, "max_period": spec.max_period, "period_mismatch": per.mismatch,
-        "response": response_label(per, lyap, idx),
-        "transient_periods": spec.transient_periods,
-        "settled_at_period": run.settled_at[lane],
-        "strobe_theta": float(y[-1, 0]), "strobe_omega": float(y[-1, 1]),
-    }
-    out["transient_sufficient"] = run.settled_at[lane] is not None and run.settled_at[lane] <= out["transient_periods"]
+    s = Scalars()
+    s.put("amplitude", float(m.amplitude), "rad")
+    s.put("first_harmonic", float(m.first_harmonic), "rad")
+    s.put("phase", float(m.phase), "rad")
+    s.put("mean", float(m.mean), "rad")
+    s.put("period", per.period, "1")
+    s.put("max_period", spec.max_period, "1")
+    s.put("period_mismatch", per.mismatch, "1")
+    s.put("response", response_label(per, lyap, idx))
+    transient = s.put("transient_periods", spec.transient_periods, "1")
+    settled_at = s.put("settled_at_period", run.settled_at[lane], "1")
+    s.put("strobe_theta", float(y[-1, 0]), "rad")
+    s.put("strobe_omega", float(y[-1, 1]), "rad/s")
+    s.put("transient_sufficient", settled_at is not None and settled_at <= transient)
     if lyap is not None:
-        out.update(lyapunov_exponent=float(np.asarray(lyap.exponent)[idx]),
-                   lyapunov_spread=float(np.asarray(lyap.spread)[idx]),
-                   lyapunov_converged=bool(np.asarray(lyap.converged)[idx]),
-                   chaotic=bool(np.asarray(lyap.is_chaotic)[idx]), lyapunov_method=run.lyapunov_method)
+        s.put("lyapunov_exponent", float(np.asarray(lyap.exponent)[idx]), "1/s")
+        s.put("lyapunov_spread", float(np.asarray(lyap.spread)[idx]), "1/s")
+        s.put("lyapunov_converged", bool(np.asarray(lyap.converged)[idx]))
+        s.put("chaotic", bool(np.asarray(lyap.is_chaotic)[idx]))
     else:
-        out.update(lyapunov_exponent=float("nan"), lyapunov_spread=float("nan"), lyapunov_converged=False,
-                   chaotic=None, lyapunov_method=run.lyapunov_method)
-    return out
+        s.put("lyapunov_exponent", float("nan"), "1/s")
+        s.put("lyapunov_spread", float("nan"), "1/s")
+        s.put("lyapunov_converged", False)
+        s.put("chaotic", None)
+    s.put("lyapunov_method", run.lyapunov_method)
+    return s
 
 
 def forced_series(joint: PendulumJoint, run: ForcedRun, lane: int, samples_per_period: int) -> Trajectory:
@@ -162,7 +163,7 @@ class ForcedResponse(BatchedKind):
             try:
                 scalars = forced_scalars(run, lane, case.forcing.phase, spec)
                 traj = forced_series(joint, run, lane, spec.samples_per_period)
-                out.append(CaseResult(traj, scalars, SCALAR_UNITS))
+                out.append(CaseResult.of(traj, scalars))
             except Exception as exc:  # one lane's failure is its own
                 out.append(exc)
         return out

@@ -31,7 +31,7 @@ from ..analysis.forced.sweep import FrequencySweep, frequency_sweep
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, StateSpec, Strict, StudyBase
-from . import NATIVE, BatchedKind, CaseResult, check_backend, register_kind
+from . import NATIVE, BatchedKind, CaseResult, Scalars, check_backend, register_kind
 from ._build import pendulum
 from .forced_response import initial_states
 
@@ -139,51 +139,58 @@ def jump_frequencies(omega: np.ndarray, up: np.ndarray, down: np.ndarray, rtol: 
     return float(jump_up), float(jump_down)
 
 
-def sweep_scalars(sweep: FrequencySweep, lane: int, rtol: float) -> dict:
-    """Manifest scalars of one sweep (lane = flat case index of the batch)."""
+def sweep_scalars(sweep: FrequencySweep, lane: int, rtol: float, s: Scalars) -> None:
+    """Manifest scalars of one sweep (lane = flat case index of the batch), into ``s``."""
     def col(a):
         return a.reshape(a.shape[0], -1)[:, lane]
 
     w = sweep.omega
     up, down = col(sweep.up.amplitude), col(sweep.down.amplitude)
     j_up, j_down = jump_frequencies(w, up, down, rtol)
-    out = {"jump": bool(hysteresis_interval(w, up, down, rtol).size), "jump_frequency_up": j_up,
-           "jump_frequency_down": j_down, "hysteresis_intervals": len(hysteresis_islands(w, up, down, rtol))}
+    s.put("jump", bool(hysteresis_interval(w, up, down, rtol).size))
+    s.put("jump_frequency_up", j_up, "rad/s")
+    s.put("jump_frequency_down", j_down, "rad/s")
+    s.put("hysteresis_intervals", len(hysteresis_islands(w, up, down, rtol)))
     for name, a in (("up", up), ("down", down)):
         finite = np.isfinite(a)
         k = int(np.nanargmax(a)) if finite.any() else 0
-        out[f"amplitude_max_{name}"] = float(a[k]) if finite.any() else float("nan")
-        out[f"omega_at_max_{name}"] = float(w[k]) if finite.any() else float("nan")
-        out[f"escaped_{name}"] = int(np.sum(~finite))
+        s.put(f"amplitude_max_{name}", float(a[k]) if finite.any() else float("nan"), "rad")
+        s.put(f"omega_at_max_{name}", float(w[k]) if finite.any() else float("nan"), "rad/s")
+        s.put(f"escaped_{name}", int(np.sum(~finite)))
     both = np.concatenate([up, down])
     if np.isfinite(both).any():
         k = int(np.nanargmax(both))
-        out["amplitude_max"], out["peak_frequency"] = float(both[k]), float(np.concatenate([w, w])[k])
-        out["peak_inside"] = bool(0 < k % w.size < w.size - 1)  # a peak on the grid's edge may lie beyond it
+        s.put("amplitude_max", float(both[k]), "rad")
+        s.put("peak_frequency", float(np.concatenate([w, w])[k]), "rad/s")
+        s.put("peak_inside", bool(0 < k % w.size < w.size - 1))  # a peak on the grid's edge may lie beyond it
     else:
-        out["amplitude_max"], out["peak_frequency"], out["peak_inside"] = float("nan"), float("nan"), False
+        s.put("amplitude_max", float("nan"), "rad")
+        s.put("peak_frequency", float("nan"), "rad/s")
+        s.put("peak_inside", False)
     resid = np.concatenate([col(sweep.up.residual), col(sweep.down.residual)])
-    out["settle_residual_max"] = float(np.max(resid[np.isfinite(resid)])) if np.isfinite(resid).any() else float("nan")
-    out["unsettled_points"] = int(np.sum(~np.isfinite(resid)))
+    s.put("settle_residual_max", float(np.max(resid[np.isfinite(resid)])) if np.isfinite(resid).any() else float("nan"),
+          "1")
+    s.put("unsettled_points", int(np.sum(~np.isfinite(resid))))
     periods = sweep.settle_periods.reshape(sweep.settle_periods.shape[:2] + (-1,))[:, :, lane]
-    out["settle_periods_total"] = int(np.sum(np.max(periods, axis=1)))  # up and down step together
-    return out
+    s.put("settle_periods_total", int(np.sum(np.max(periods, axis=1))))  # up and down step together
 
 
-def probe_scalars(omega: np.ndarray, up: np.ndarray, down: np.ndarray, probes: list[float], rtol: float) -> dict:
+def probe_scalars(omega: np.ndarray, up: np.ndarray, down: np.ndarray, probes: list[float], rtol: float,
+                  s: Scalars) -> None:
     """Both sweeps' amplitudes at the grid frequency nearest each probe; branches = 2 where they differ."""
-    out = {}
     for k, p in enumerate(probes):
         i = int(np.argmin(np.abs(omega - p)))
         pair = np.array([up[i], down[i]])
         differ = hysteresis_interval(omega[i:i + 1], up[i:i + 1], down[i:i + 1], rtol).size > 0
-        out.update({f"probe{k}_omega": float(omega[i]), f"probe{k}_amplitude_up": float(up[i]),
-                    f"probe{k}_amplitude_down": float(down[i]), f"probe{k}_amplitude_high": float(np.nanmax(pair)),
-                    f"probe{k}_amplitude_low": float(np.nanmin(pair)), f"probe{k}_branches": 2 if differ else 1})
-    return out
+        s.put(f"probe{k}_omega", float(omega[i]), "rad/s")
+        s.put(f"probe{k}_amplitude_up", float(up[i]), "rad")
+        s.put(f"probe{k}_amplitude_down", float(down[i]), "rad")
+        s.put(f"probe{k}_amplitude_high", float(np.nanmax(pair)), "rad")
+        s.put(f"probe{k}_amplitude_low", float(np.nanmin(pair)), "rad")
+        s.put(f"probe{k}_branches", 2 if differ else 1)
 
 
-def bend_scalars(peak: float, natural: float, rtol: float, step: float, inside: bool = True) -> dict:
+def bend_scalars(peak: float, natural: float, rtol: float, step: float, s: Scalars, inside: bool = True) -> None:
     """Where the peak lies against the linear natural frequency: hardening bends right, softening left.
 
     A shift counts only beyond rtol of the natural frequency and beyond one grid step (the
@@ -195,13 +202,9 @@ def bend_scalars(peak: float, natural: float, rtol: float, step: float, inside: 
     bend = "hardening" if shift > limit else ("softening" if shift < -limit else "linear")
     if not inside:
         bend = "no peak in range"
-    return {"linear_natural_frequency": natural, "peak_shift": shift, "bend": bend if np.isfinite(shift) else "unknown"}
-
-
-SCALAR_UNITS = {"amplitude_max": "rad", "peak_frequency": "rad/s", "linear_natural_frequency": "rad/s",
-                "peak_shift": "1", "jump_frequency_up": "rad/s", "jump_frequency_down": "rad/s", "amplitude_max_up": "rad",
-                "amplitude_max_down": "rad", "omega_at_max_up": "rad/s", "omega_at_max_down": "rad/s",
-                "settle_residual_max": "1", "hbm_fold_low": "rad/s", "hbm_fold_high": "rad/s"}
+    s.put("linear_natural_frequency", natural, "rad/s")
+    s.put("peak_shift", shift, "1")
+    s.put("bend", bend if np.isfinite(shift) else "unknown")
 
 
 def _rows(curve: str, branch: np.ndarray | int, omega, amplitude, first, phase, stable) -> dict[str, np.ndarray]:
@@ -268,29 +271,26 @@ class FrequencySweepKind(BatchedKind):
         parts = [_rows(f"sweep_{d}", 0, w, col(getattr(sweep, d).amplitude), col(getattr(sweep, d).first_harmonic),
                        col(getattr(sweep, d).phase), np.isfinite(col(getattr(sweep, d).amplitude)))
                  for d in ("up", "down")]
-        scalars = sweep_scalars(sweep, lane, case.jump_rtol)
+        s = Scalars()
+        sweep_scalars(sweep, lane, case.jump_rtol, s)
         up, down = col(sweep.up.amplitude), col(sweep.down.amplitude)
-        scalars.update(probe_scalars(w, up, down, case.probes, case.jump_rtol))
-        units = dict(SCALAR_UNITS)
-        for k in range(len(case.probes)):
-            units.update({f"probe{k}_{q}": "rad" for q in ("amplitude_up", "amplitude_down", "amplitude_high",
-                                                           "amplitude_low")}, **{f"probe{k}_omega": "rad/s"})
+        probe_scalars(w, up, down, case.probes, case.jump_rtol, s)
         natural = _linear_natural_frequency(joint)
-        scalars.update(bend_scalars(scalars["peak_frequency"], natural, case.bend_rtol, float(w[1] - w[0]),
-                                    scalars["peak_inside"]))
+        bend_scalars(s.values["peak_frequency"], natural, case.bend_rtol, float(w[1] - w[0]), s,
+                     s.values["peak_inside"])
         if case.hbm.one_term and not isinstance(joint.torque, CableTorque):
             rows, folds = one_term_rows(joint, np.linspace(w[0], w[-1], case.hbm.points))
             parts.append(rows)
             inside = [f.omega for f in folds]
-            scalars.update(hbm_fold_count=len(inside),
-                           hbm_fold_low=min(inside) if inside else float("nan"),
-                           hbm_fold_high=max(inside) if inside else float("nan"))
+            s.put("hbm_fold_count", len(inside))
+            s.put("hbm_fold_low", min(inside) if inside else float("nan"), "rad/s")
+            s.put("hbm_fold_high", max(inside) if inside else float("nan"), "rad/s")
         if case.hbm.harmonics:
             parts.append(multi_harmonic_rows(joint, float(w[0]), float(w[-1]), case.hbm.harmonics))
         table = _concat(parts)
         table["curve"] = table["curve"].astype(str)
         table_units = {"omega": "rad/s", "amplitude": "rad", "first_harmonic": "rad", "phase": "rad"}
-        return CaseResult(Trajectory(time=None, columns=table, units=table_units), scalars, units)
+        return CaseResult.of(Trajectory(time=None, columns=table, units=table_units), s)
 
 def _linear_natural_frequency(joint: PendulumJoint) -> float:
     """sqrt((tau'(0) + G'(0)) / I): the small-amplitude natural frequency (any torque law)."""
