@@ -4,11 +4,26 @@ from __future__ import annotations
 
 import numpy as np
 
-from fmu_src.model import (BaseMotion, CableGeometry, CableTorque, Gravity, Harmonic, PendulumJoint,
-                           PolynomialTorque, TorqueLaw)
+from fmu_src.model import (
+    BaseMotion,
+    CableGeometry,
+    CableTorque,
+    Gravity,
+    Harmonic,
+    PendulumJoint,
+    PolynomialTorque,
+    TorqueLaw,
+)
 
 from ..backends import SolverOptions, TimeGrid
-from ..study.schema import CableTorqueSpec, GravitySpec, HarmonicSpec, JointSpec, SimulationSpec, StateSpec
+from ..study.schema import (
+    CableTorqueSpec,
+    GravitySpec,
+    HarmonicSpec,
+    JointSpec,
+    SimulationSpec,
+    StateSpec,
+)
 
 
 def torque_law(spec) -> TorqueLaw:

@@ -23,7 +23,7 @@ from ..backends import get_backend
 from ..study.quantities import Q
 from ..study.schema import JointSpec, SimulationSpec, StateSpec, Strict, StudyBase
 from . import TIME_DOMAIN, CaseResult, Kind, register_kind
-from ._build import grid_and_options, gravity, initial_state, torque_law
+from ._build import gravity, grid_and_options, initial_state, torque_law
 
 
 class BaseMotionSpec(Strict):

@@ -12,9 +12,8 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field
-
 import numpy as np
+from pydantic import Field
 
 from fmu_src.model import can_stack
 

@@ -24,7 +24,14 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from fmu_src.model import CableTorque, Harmonic, PendulumJoint, can_stack, stack, tangent_stiffness
+from fmu_src.model import (
+    CableTorque,
+    Harmonic,
+    PendulumJoint,
+    can_stack,
+    stack,
+    tangent_stiffness,
+)
 
 from ..analysis import hbm
 from ..analysis.forced.sweep import FrequencySweep, frequency_sweep

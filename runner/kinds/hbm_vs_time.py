@@ -37,6 +37,7 @@ from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
 from . import NATIVE, CaseResult, Kind, register_kind
 from ._build import pendulum
 
+
 class IntegrationSpec(Strict):
     """How the reference integration runs and when its transient counts as over."""
 

@@ -28,8 +28,8 @@ from pydantic import Field, model_validator
 from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
 
 from ..analysis import hbm
-from ..analysis.power import invert_torque
 from ..analysis.forced.sweep import frequency_sweep
+from ..analysis.power import invert_torque
 from ..backends import Trajectory, get_backend
 from ..study.quantities import Q
 from ..study.schema import SimulationSpec, Strict, StudyBase

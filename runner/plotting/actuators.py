@@ -10,7 +10,6 @@ from ..store import StoredStudy
 from . import plots
 from .common import MAX_LINES, axis_label, pyplot, save_figure, time_and_phase, title_of
 
-
 # --------------------------------------------------------------------------- actuator_power
 
 @plots("actuator_power")

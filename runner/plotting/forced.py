@@ -10,7 +10,6 @@ from ..store import StoredStudy
 from . import plots
 from .common import MAX_LINES, axis_label, pyplot, save_figure, title_of
 
-
 # --------------------------------------------------------------------------- forced_response
 
 @plots("forced_response")

@@ -11,7 +11,6 @@ from ..store import StoredStudy
 from . import plots
 from .common import axis_label, pyplot, save_figure, title_of
 
-
 # --------------------------------------------------------------------------- backbone
 
 @plots("backbone")

@@ -4,11 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-
 from ..store import StoredStudy
 from . import plots
 from .common import MAX_LINES, axis_label, pyplot, save_figure, time_and_phase, title_of
-
 
 # --------------------------------------------------------------------------- free_vibration
 
