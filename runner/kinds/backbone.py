@@ -27,7 +27,7 @@ from ..analysis import hbm, mhbm
 from ..backends import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, Strict, StudyBase
-from . import NATIVE, CaseResult, Kind, register_kind
+from . import NATIVE, CaseResult, Kind, Scalars, register_kind
 from ._build import pendulum
 
 
@@ -93,16 +93,13 @@ class Backbone(Kind):
         units = {"peak": "rad", "amplitude_hbm": "rad", "first_harmonic_hbm": "rad", "omega_one_term": "rad/s",
                  "omega_hbm": "rad/s", "omega_exact": "rad/s", "rel_error_one_term": "1", "rel_error_hbm": "1"}
         omega_linear = float(np.sqrt(tangent_stiffness(joint, np.array(0.0))))
-        scalars = {
-            "omega_linear": omega_linear,
-            "amplitude_max": float(peaks[-1]),
-            "omega_exact_at_max": float(exact[-1]),
-            "omega_one_term_at_max": float(one[-1]),
-            "omega_hbm_at_max": float(branch.omega[-1]),
-            "one_term_rel_error_max": float(np.max(np.abs(err_one))),
-            "hbm_rel_error_max": float(np.max(np.abs(err_h))),
-            "character": _character(omega_linear, float(exact[-1])),
-        }
-        scalar_units = {k: "rad/s" for k in scalars if k.startswith("omega")}
-        scalar_units.update(amplitude_max="rad", one_term_rel_error_max="1", hbm_rel_error_max="1")
-        return CaseResult(Trajectory(None, columns, units), scalars, scalar_units)
+        s = Scalars()
+        s.put("omega_linear", omega_linear, "rad/s")
+        s.put("amplitude_max", float(peaks[-1]), "rad")
+        s.put("omega_exact_at_max", float(exact[-1]), "rad/s")
+        s.put("omega_one_term_at_max", float(one[-1]), "rad/s")
+        s.put("omega_hbm_at_max", float(branch.omega[-1]), "rad/s")
+        s.put("one_term_rel_error_max", float(np.max(np.abs(err_one))), "1")
+        s.put("hbm_rel_error_max", float(np.max(np.abs(err_h))), "1")
+        s.put("character", _character(omega_linear, float(exact[-1])))
+        return CaseResult.of(Trajectory(None, columns, units), s)

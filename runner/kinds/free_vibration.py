@@ -20,7 +20,7 @@ from fmu_src.model import can_stack
 from ..backends import SolverOptions, get_backend
 from ..backends.native import simulate_batch
 from ..study.schema import JointSpec, SimulationSpec, StateSpec, StudyBase
-from . import TIME_DOMAIN, CaseResult, Kind, register_kind
+from . import TIME_DOMAIN, CaseResult, Kind, Scalars, register_kind
 from ._build import grid_and_options, initial_state, pendulum
 
 
@@ -76,21 +76,17 @@ class FreeVibration(Kind):
 
     def _result(self, case: FreeVibrationStudy, traj) -> CaseResult:
         theta, energy = traj["theta"], traj.columns.get("energy")
-        scalars = {
-            "theta_max_abs": float(np.max(np.abs(theta))),
-            "theta_final": float(theta[-1]),
-            "omega_final": float(traj["omega"][-1]),
-            "period_mean": mean_period(traj.time, theta),
-        }
-        units = {"theta_max_abs": "rad", "theta_final": "rad", "omega_final": "rad/s", "period_mean": "s"}
+        s = Scalars()
+        s.put("theta_max_abs", float(np.max(np.abs(theta))), "rad")
+        s.put("theta_final", float(theta[-1]), "rad")
+        s.put("omega_final", float(traj["omega"][-1]), "rad/s")
+        s.put("period_mean", mean_period(traj.time, theta), "s")
         if case.reference_solution:
             grid, options = grid_and_options(case.simulation)
             ref = get_backend("native").simulate(pendulum(case.model), initial_state(case.initial), grid,
                                                  SolverOptions(**REFERENCE_OPTIONS, theta_bound=options.theta_bound))
-            scalars["theta_diff_vs_reference_max"] = float(np.max(np.abs(theta - ref["theta"])))
-            units["theta_diff_vs_reference_max"] = "rad"
+            s.put("theta_diff_vs_reference_max", float(np.max(np.abs(theta - ref["theta"]))), "rad")
         if energy is not None and case.model.damping == 0:  # conserved only without damping
             e0 = energy[0]
-            scalars["energy_drift_rel"] = float(np.max(np.abs(energy - e0)) / abs(e0)) if e0 else float("nan")
-            units["energy_drift_rel"] = "1"
-        return CaseResult(traj, scalars, units)
+            s.put("energy_drift_rel", float(np.max(np.abs(energy - e0)) / abs(e0)) if e0 else float("nan"), "1")
+        return CaseResult.of(traj, s)

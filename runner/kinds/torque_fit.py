@@ -24,7 +24,7 @@ from ..analysis.cable_fit import fit_basis, fit_cubic
 from ..backends import Trajectory
 from ..study.quantities import Q
 from ..study.schema import CableTorqueSpec, Strict, StudyBase
-from . import NATIVE, CaseResult, Kind, register_kind
+from . import NATIVE, CaseResult, Kind, Scalars, register_kind
 from ._build import torque_law
 
 
@@ -75,29 +75,26 @@ class TorqueFit(Kind):
                 "stiffness": stiffness, "fit_stiffness": fit.a + 3.0 * fit.y * d**2}
         units = {"delta": "rad", "torque": "N*m", "fit_torque": "N*m", "residual": "N*m",
                  "stiffness": "N*m/rad", "fit_stiffness": "N*m/rad"}
-        scalars = {
-            "fit_a": fit.a, "fit_y": fit.y, "r2": fit.r2, "rms_residual": fit.rms_residual,
-            "max_abs_residual": float(np.max(np.abs(fit.residual))),
-            "behaviour": fit.behaviour, "hardening": fit.y > 0,
-            "cubic_ratio": fit.y / fit.a,
-            "stiffness_at_zero": float(law.stiffness(0.0)),
-            "stiffness_min": float(stiffness.min()), "stiffness_max": float(stiffness.max()),
-            "torque_at_edge": float(law.torque(h)),
-            "F0_sign_change": basis.sign_change_pretension(spec.N, spec.k),
-        }
-        scalar_units = {"fit_a": "N*m/rad", "fit_y": "N*m/rad^3", "r2": "1", "rms_residual": "N*m",
-                        "max_abs_residual": "N*m", "cubic_ratio": "1/rad^2", "stiffness_at_zero": "N*m/rad",
-                        "stiffness_min": "N*m/rad", "stiffness_max": "N*m/rad", "torque_at_edge": "N*m",
-                        "F0_sign_change": "N"}
+        s = Scalars()
+        s.put("fit_a", fit.a, "N*m/rad")
+        s.put("fit_y", fit.y, "N*m/rad^3")
+        s.put("r2", fit.r2, "1")
+        s.put("rms_residual", fit.rms_residual, "N*m")
+        s.put("max_abs_residual", float(np.max(np.abs(fit.residual))), "N*m")
+        s.put("behaviour", fit.behaviour)
+        s.put("hardening", fit.y > 0)
+        s.put("cubic_ratio", fit.y / fit.a, "1/rad^2")
+        s.put("stiffness_at_zero", float(law.stiffness(0.0)), "N*m/rad")
+        s.put("stiffness_min", float(stiffness.min()), "N*m/rad")
+        s.put("stiffness_max", float(stiffness.max()), "N*m/rad")
+        s.put("torque_at_edge", float(law.torque(h)), "N*m")
+        s.put("F0_sign_change", basis.sign_change_pretension(spec.N, spec.k), "N")
         if case.published is not None:
             pub = PolynomialTorque(case.published.a, case.published.y)
             cols["published_torque"] = np.asarray(pub.torque(d), dtype=float)
             units["published_torque"] = "N*m"
-            scalars.update({
-                "a_rel_diff": _rel(fit.a, case.published.a), "y_rel_diff": _rel(fit.y, case.published.y),
-                "published_r2": _r2(torque, cols["published_torque"]),
-                "published_rms_residual": float(np.sqrt(np.mean((torque - cols["published_torque"]) ** 2))),
-            })
-            scalar_units.update({"a_rel_diff": "1", "y_rel_diff": "1", "published_r2": "1",
-                                 "published_rms_residual": "N*m"})
-        return CaseResult(Trajectory(None, cols, units), scalars, scalar_units)
+            s.put("a_rel_diff", _rel(fit.a, case.published.a), "1")
+            s.put("y_rel_diff", _rel(fit.y, case.published.y), "1")
+            s.put("published_r2", _r2(torque, cols["published_torque"]), "1")
+            s.put("published_rms_residual", float(np.sqrt(np.mean((torque - cols["published_torque"]) ** 2))), "N*m")
+        return CaseResult.of(Trajectory(None, cols, units), s)
