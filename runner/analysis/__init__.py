@@ -1,1 +1,2 @@
-"""Derived quantities from parameters or time series: harmonic balance, steady state, periods, Lyapunov exponents, basins."""
+"""Derived quantities from parameters or time series: forced-dynamics numerics (``forced``), harmonic
+balance, periods, Lyapunov exponents, basins, damping identification, cable-law fits, actuator power."""

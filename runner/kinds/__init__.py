@@ -56,7 +56,7 @@ class UnsupportedBackend(ValueError):
 
 
 class Kind:
-    """Base class of study kinds (subclass, set ``name``, ``Study`` and ``backends``, decorate with ``register_kind``)."""
+    """Base class of study kinds (subclass; set ``name``, ``Study``, ``backends``; decorate with ``register_kind``)."""
 
     name: ClassVar[str]
     Study: ClassVar[type[BaseModel]]
@@ -79,7 +79,6 @@ class Kind:
     def input_digest(self, case: BaseModel) -> str | None:
         """Digest of the files a case reads (e.g. a measured series), so that editing them reruns it."""
         return None
-
 
 
 class BatchedKind(Kind):
