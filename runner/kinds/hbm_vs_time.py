@@ -34,7 +34,7 @@ from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory
 from ..analysis.forced.settling import integrate_until_repeating
 from ..backends import Trajectory
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
-from . import NATIVE, CaseResult, Kind, register_kind
+from . import NATIVE, CaseResult, Kind, Scalars, register_kind
 from ._build import pendulum
 
 
@@ -95,11 +95,12 @@ class HbmVsTime(Kind):
         if float(joint.forcing.phase) != 0.0:
             raise ValueError("hbm_vs_time measures phases against cos(w t): give forcing.phase = 0")
         co = hbm.duffing_coefficients(joint) if isinstance(joint.torque, PolynomialTorque) else None
-        scalars: dict[str, object] = {}
+        s = Scalars()
         if co is not None and co.B0 > 0:
             try:
                 peak = hbm.peak_response(co)
-                scalars.update(peak_omega_hbm1=peak.omega, peak_amplitude_hbm1=peak.amplitude)
+                s.put("peak_omega_hbm1", peak.omega, "rad/s")
+                s.put("peak_amplitude_hbm1", peak.amplitude, "rad")
             except ValueError:
                 peak = None
         else:
@@ -159,22 +160,26 @@ class HbmVsTime(Kind):
             theta_thesis = a_thesis * np.cos(tau)
             columns["theta_thesis_style"] = theta_thesis
             units["theta_thesis_style"] = "rad"
-            scalars.update(amplitude_hbm1=a1, phase_hbm1=ph1, n_solutions_hbm1=int(amps1.size),
-                           rel_diff_hbm1=a1 / amp_t - 1.0,
-                           max_error_hbm1=float(np.max(np.abs(columns["error_hbm1"][start:]))),
-                           thesis_style_max_error=float(np.max(np.abs(y[window, 0] - theta_thesis[window]))))
-        scalars.update(
-            omega_forcing=omega, amplitude_time=amp_t, first_harmonic_time=amp1_t, phase_time=ph_t,
-            mean_time=float(measured.mean), amplitude_hbm=amp_h, first_harmonic_hbm=float(np.hypot(z[1], z[2])),
-            phase_hbm=float(np.arctan2(z[2], z[1])), stable_hbm=stable_h, rel_diff_hbm=amp_h / amp_t - 1.0,
-            max_error_hbm=float(np.max(np.abs(columns["error_hbm"][start:]))), transient_periods=int(skip),
-            transient_time=float(skip * TWO_PI / omega), settled=bool(settled), measure_start_time=float(t[start]))
-        scalar_units = {k: "rad" for k in ("amplitude_hbm1", "phase_hbm1", "max_error_hbm1", "thesis_style_max_error",
-                                           "amplitude_time", "first_harmonic_time", "phase_time", "mean_time",
-                                           "amplitude_hbm", "first_harmonic_hbm", "phase_hbm", "max_error_hbm",
-                                           "peak_amplitude_hbm1")}
-        scalar_units.update(omega_forcing="rad/s", peak_omega_hbm1="rad/s", transient_time="s",
-                            measure_start_time="s", rel_diff_hbm1="1", rel_diff_hbm="1")
-        scalar_units = {k: v for k, v in scalar_units.items() if k in scalars}
+            s.put("amplitude_hbm1", a1, "rad")
+            s.put("phase_hbm1", ph1, "rad")
+            s.put("n_solutions_hbm1", int(amps1.size))
+            s.put("rel_diff_hbm1", a1 / amp_t - 1.0, "1")
+            s.put("max_error_hbm1", float(np.max(np.abs(columns["error_hbm1"][start:]))), "rad")
+            s.put("thesis_style_max_error", float(np.max(np.abs(y[window, 0] - theta_thesis[window]))), "rad")
+        s.put("omega_forcing", omega, "rad/s")
+        s.put("amplitude_time", amp_t, "rad")
+        s.put("first_harmonic_time", amp1_t, "rad")
+        s.put("phase_time", ph_t, "rad")
+        s.put("mean_time", float(measured.mean), "rad")
+        s.put("amplitude_hbm", amp_h, "rad")
+        s.put("first_harmonic_hbm", float(np.hypot(z[1], z[2])), "rad")
+        s.put("phase_hbm", float(np.arctan2(z[2], z[1])), "rad")
+        s.put("stable_hbm", stable_h)
+        s.put("rel_diff_hbm", amp_h / amp_t - 1.0, "1")
+        s.put("max_error_hbm", float(np.max(np.abs(columns["error_hbm"][start:]))), "rad")
+        s.put("transient_periods", int(skip))
+        s.put("transient_time", float(skip * TWO_PI / omega), "s")
+        s.put("settled", bool(settled))
+        s.put("measure_start_time", float(t[start]), "s")
         keep = _stored_samples(len(t), start, spp)
-        return CaseResult(Trajectory(t[keep], {k: v[keep] for k, v in columns.items()}, units), scalars, scalar_units)
+        return CaseResult.of(Trajectory(t[keep], {k: v[keep] for k, v in columns.items()}, units), s)
