@@ -1,7 +1,7 @@
 """One harmonically forced case: time series, phase portrait, stroboscopic section, period and chaos.
 
 I th'' + B th' + G(th) + tau(th) = T cos(w t + phase) from a given initial state. The
-integration runs in the forcing phase (runner.analysis.steady_state: fixed-step RK4, a
+integration runs in the forcing phase (runner.analysis.forced: fixed-step RK4, a
 whole number of steps per forcing period), through a stated transient, then a window in
 which the stroboscopic (Poincare) points give the period (runner.analysis.classify) and
 the steady amplitude and phase are measured, then a variational run for the largest
@@ -13,7 +13,6 @@ positive exponent that converged; "not periodic" alone is not chaos.
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -22,10 +21,11 @@ from pydantic import Field, model_validator
 from fmu_src.model import PendulumJoint, can_stack, stack
 
 from ..analysis.classify import ForcedRun, response_label, run_forced
-from ..analysis.steady_state import TWO_PI, Trajectory as PhaseTrajectory, measure_trajectory
+from ..analysis.forced.measures import measure_trajectory
+from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory
 from ..backends.base import Trajectory, trajectory_from_states
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
+from . import NATIVE, BatchedKind, CaseResult, Scalars, check_backend, register_kind
 from ._build import initial_state, pendulum
 
 
@@ -67,13 +67,6 @@ class ForcedResponseStudy(StudyBase):
         return self
 
 
-SCALAR_UNITS = {
-    "amplitude": "rad", "first_harmonic": "rad", "phase": "rad", "mean": "rad", "period": "1", "max_period": "1",
-    "period_mismatch": "1", "lyapunov_exponent": "1/s", "lyapunov_spread": "1/s", "transient_periods": "1",
-    "settled_at_period": "1", "strobe_theta": "rad", "strobe_omega": "rad/s",
-}
-
-
 def lane_states(y: np.ndarray, lane: int) -> np.ndarray:
     """States (n, 2) of case ``lane`` (flat index) of a batched series (n, 2, *batch)."""
     return y.reshape(y.shape[:2] + (-1,))[:, :, lane]
@@ -84,32 +77,40 @@ def lane_omega(run: ForcedRun, lane: int) -> float:
     return float(np.broadcast_to(w.omega, w.y.shape[2:]).reshape(-1)[lane]) if np.ndim(w.omega) else float(w.omega)
 
 
-def forced_scalars(run: ForcedRun, lane: int, forcing_phase: float, spec: ForcedIntegrationSpec) -> dict:
-    """Manifest scalars of case ``lane`` (flat index) of a ForcedRun."""
+def forced_scalars(run: ForcedRun, lane: int, forcing_phase: float, spec: ForcedIntegrationSpec) -> Scalars:
+    """Manifest scalars of case ``lane`` (flat index) of a ForcedRun, each with its unit."""
     w = run.window
     omega, y = lane_omega(run, lane), lane_states(w.y, lane)
     m = measure_trajectory(PhaseTrajectory(w.tau, omega, y), run.steps_per_period, forcing_phase)
     per = run.periods[lane]
     lyap = run.lyapunov
     idx = (np.unravel_index(lane, np.shape(lyap.exponent)) if lyap is not None and np.ndim(lyap.exponent) else ())
-    out = {
-        "amplitude": float(m.amplitude), "first_harmonic": float(m.first_harmonic), "phase": float(m.phase),
-        "mean": float(m.mean), "period": per.period, "max_period": spec.max_period, "period_mismatch": per.mismatch,
-        "response": response_label(per, lyap, idx),
-        "transient_periods": spec.transient_periods,
-        "settled_at_period": run.settled_at[lane],
-        "strobe_theta": float(y[-1, 0]), "strobe_omega": float(y[-1, 1]),
-    }
-    out["transient_sufficient"] = run.settled_at[lane] is not None and run.settled_at[lane] <= out["transient_periods"]
+    s = Scalars()
+    s.put("amplitude", float(m.amplitude), "rad")
+    s.put("first_harmonic", float(m.first_harmonic), "rad")
+    s.put("phase", float(m.phase), "rad")
+    s.put("mean", float(m.mean), "rad")
+    s.put("period", per.period, "1")
+    s.put("max_period", spec.max_period, "1")
+    s.put("period_mismatch", per.mismatch, "1")
+    s.put("response", response_label(per, lyap, idx))
+    transient = s.put("transient_periods", spec.transient_periods, "1")
+    settled_at = s.put("settled_at_period", run.settled_at[lane], "1")
+    s.put("strobe_theta", float(y[-1, 0]), "rad")
+    s.put("strobe_omega", float(y[-1, 1]), "rad/s")
+    s.put("transient_sufficient", settled_at is not None and settled_at <= transient)
     if lyap is not None:
-        out.update(lyapunov_exponent=float(np.asarray(lyap.exponent)[idx]),
-                   lyapunov_spread=float(np.asarray(lyap.spread)[idx]),
-                   lyapunov_converged=bool(np.asarray(lyap.converged)[idx]),
-                   chaotic=bool(np.asarray(lyap.is_chaotic)[idx]), lyapunov_method=run.lyapunov_method)
+        s.put("lyapunov_exponent", float(np.asarray(lyap.exponent)[idx]), "1/s")
+        s.put("lyapunov_spread", float(np.asarray(lyap.spread)[idx]), "1/s")
+        s.put("lyapunov_converged", bool(np.asarray(lyap.converged)[idx]))
+        s.put("chaotic", bool(np.asarray(lyap.is_chaotic)[idx]))
     else:
-        out.update(lyapunov_exponent=float("nan"), lyapunov_spread=float("nan"), lyapunov_converged=False,
-                   chaotic=None, lyapunov_method=run.lyapunov_method)
-    return out
+        s.put("lyapunov_exponent", float("nan"), "1/s")
+        s.put("lyapunov_spread", float("nan"), "1/s")
+        s.put("lyapunov_converged", False)
+        s.put("chaotic", None)
+    s.put("lyapunov_method", run.lyapunov_method)
+    return s
 
 
 def forced_series(joint: PendulumJoint, run: ForcedRun, lane: int, samples_per_period: int) -> Trajectory:
@@ -143,25 +144,18 @@ def run_forced_cases(cases: list, joints: list[PendulumJoint], spec: ForcedInteg
 
 
 @register_kind
-class ForcedResponse(Kind):
+class ForcedResponse(BatchedKind):
     name = "forced_response"
     Study = ForcedResponseStudy
-    batchable = True
-
-    def run_case(self, case: ForcedResponseStudy, backend: str | None = None) -> CaseResult:
-        result = self.run_batch([case], backend)[0]
-        if isinstance(result, Exception):
-            raise result
-        return result
+    backends = NATIVE  # its own batched RK4 in forcing phase
 
     def run_batch(self, cases: list[ForcedResponseStudy], backend: str | None = None) -> list[CaseResult | Exception]:
         """Cases with the same integration settings and stackable models advance as one batch."""
-        if backend not in (None, "native"):
-            raise ValueError(f"forced_response integrates with its own batched RK4; backend {backend!r} is not used")
+        check_backend(self, backend)
         joints = [pendulum(c.model, c.forcing) for c in cases]
         specs = {c.integration for c in cases}
         if len(cases) > 1 and (len(specs) != 1 or not can_stack(joints)):
-            return super().run_batch(cases, backend)
+            return self.run_each(cases, backend)
         spec = cases[0].integration
         run = run_forced_cases(cases, joints, spec)
         out: list[CaseResult | Exception] = []
@@ -169,48 +163,7 @@ class ForcedResponse(Kind):
             try:
                 scalars = forced_scalars(run, lane, case.forcing.phase, spec)
                 traj = forced_series(joint, run, lane, spec.samples_per_period)
-                out.append(CaseResult(traj, scalars, SCALAR_UNITS))
+                out.append(CaseResult.of(traj, scalars))
             except Exception as exc:  # one lane's failure is its own
                 out.append(exc)
         return out
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        title = stored.meta.get("title") or stored.meta.get("study", "")
-        paths = []
-        for row, frame, units in stored.ok_cases():
-            label = stored.label(row)
-            lam = row.get("lyapunov_exponent", float("nan"))
-            head = f"{title}\n{label}: {row.get('response')}, lambda = {lam:.4g} 1/s ({row.get('lyapunov_method')})"
-            path = stored.store.plot_path(f"forced_response_case-{int(row['case']):04d}.png")
-            paths.append(forced_case_figure(frame, units, path, head))
-        return paths
-
-
-def forced_case_figure(frame, units: dict[str, str], path: Path, title: str) -> Path:
-    """Time series, phase portrait and stroboscopic section of one stored case (transient in grey)."""
-    from ..plots import axis_label, pyplot, save_figure
-    plt = pyplot()
-
-    steady = frame["steady"].to_numpy(bool)
-    strobe = frame["strobe"].to_numpy(bool)
-    t, th, om = frame["time"].to_numpy(), frame["theta"].to_numpy(), frame["omega"].to_numpy()
-    fig, (ax_t, ax_p, ax_s) = plt.subplots(1, 3, figsize=(16, 4.4), constrained_layout=True)
-    ax_t.plot(t[~steady], th[~steady], color="0.65", lw=0.7, label="transient")
-    ax_t.plot(t[steady], th[steady], color="C0", lw=0.8, label="measured window")
-    ax_p.plot(th[~steady], om[~steady], color="0.8", lw=0.4, label="transient")
-    ax_p.plot(th[steady], om[steady], color="C0", lw=0.7, label="measured window")
-    ax_p.plot(th[steady & strobe], om[steady & strobe], "o", color="C3", ms=4, label="stroboscopic points")
-    ax_s.plot(th[~steady & strobe], om[~steady & strobe], ".", color="0.6", ms=3, label="transient")
-    ax_s.plot(th[steady & strobe], om[steady & strobe], "o", color="C3", ms=4, label="measured window")
-    for ax, (xl, yl, name) in zip((ax_t, ax_p, ax_s), ((("time", "s"), ("theta", "rad"), "time series"),
-                                                       (("theta", "rad"), ("omega", "rad/s"), "phase portrait"),
-                                                       (("theta", "rad"), ("omega", "rad/s"),
-                                                        "stroboscopic section (t = 2 pi n / w)"))):
-        ax.set_xlabel(axis_label(xl[0], units.get(xl[0], xl[1])))
-        ax.set_ylabel(axis_label(yl[0], units.get(yl[0], yl[1])))
-        ax.set_title(name)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle(title)
-    save_figure(fig, path)
-    return path

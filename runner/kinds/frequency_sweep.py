@@ -1,7 +1,7 @@
 """Steady-state frequency response from time integration, swept up and down, beside harmonic balance.
 
 One case is one sweep: the forcing frequency steps through a grid upward and downward,
-the state carried from each frequency to the next (runner.analysis.steady_state.
+the state carried from each frequency to the next (runner.analysis.forced.sweep.
 frequency_sweep: both directions, and every case of a study, advance as one RK4 batch).
 At each frequency the response settles (adaptively, to a stated tolerance, at most a
 stated number of periods; the carried state is first moved along the branch by a secant
@@ -19,20 +19,26 @@ or ``hbm_H<n>`` (multi-harmonic continuation with Floquet stability, when asked 
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
 from pydantic import Field, model_validator
 
-from fmu_src.model import CableTorque, Harmonic, PendulumJoint, can_stack, stack
+from fmu_src.model import (
+    CableTorque,
+    Harmonic,
+    PendulumJoint,
+    can_stack,
+    stack,
+    tangent_stiffness,
+)
 
 from ..analysis import hbm
-from ..analysis.steady_state import FrequencySweep, frequency_sweep
+from ..analysis.forced.sweep import FrequencySweep, frequency_sweep
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, StateSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
+from . import NATIVE, BatchedKind, CaseResult, Scalars, check_backend, register_kind
 from ._build import pendulum
 from .forced_response import initial_states
 
@@ -140,51 +146,58 @@ def jump_frequencies(omega: np.ndarray, up: np.ndarray, down: np.ndarray, rtol: 
     return float(jump_up), float(jump_down)
 
 
-def sweep_scalars(sweep: FrequencySweep, lane: int, rtol: float) -> dict:
-    """Manifest scalars of one sweep (lane = flat case index of the batch)."""
+def sweep_scalars(sweep: FrequencySweep, lane: int, rtol: float, s: Scalars) -> None:
+    """Manifest scalars of one sweep (lane = flat case index of the batch), into ``s``."""
     def col(a):
         return a.reshape(a.shape[0], -1)[:, lane]
 
     w = sweep.omega
     up, down = col(sweep.up.amplitude), col(sweep.down.amplitude)
     j_up, j_down = jump_frequencies(w, up, down, rtol)
-    out = {"jump": bool(hysteresis_interval(w, up, down, rtol).size), "jump_frequency_up": j_up,
-           "jump_frequency_down": j_down, "hysteresis_intervals": len(hysteresis_islands(w, up, down, rtol))}
+    s.put("jump", bool(hysteresis_interval(w, up, down, rtol).size))
+    s.put("jump_frequency_up", j_up, "rad/s")
+    s.put("jump_frequency_down", j_down, "rad/s")
+    s.put("hysteresis_intervals", len(hysteresis_islands(w, up, down, rtol)))
     for name, a in (("up", up), ("down", down)):
         finite = np.isfinite(a)
         k = int(np.nanargmax(a)) if finite.any() else 0
-        out[f"amplitude_max_{name}"] = float(a[k]) if finite.any() else float("nan")
-        out[f"omega_at_max_{name}"] = float(w[k]) if finite.any() else float("nan")
-        out[f"escaped_{name}"] = int(np.sum(~finite))
+        s.put(f"amplitude_max_{name}", float(a[k]) if finite.any() else float("nan"), "rad")
+        s.put(f"omega_at_max_{name}", float(w[k]) if finite.any() else float("nan"), "rad/s")
+        s.put(f"escaped_{name}", int(np.sum(~finite)))
     both = np.concatenate([up, down])
     if np.isfinite(both).any():
         k = int(np.nanargmax(both))
-        out["amplitude_max"], out["peak_frequency"] = float(both[k]), float(np.concatenate([w, w])[k])
-        out["peak_inside"] = bool(0 < k % w.size < w.size - 1)  # a peak on the grid's edge may lie beyond it
+        s.put("amplitude_max", float(both[k]), "rad")
+        s.put("peak_frequency", float(np.concatenate([w, w])[k]), "rad/s")
+        s.put("peak_inside", bool(0 < k % w.size < w.size - 1))  # a peak on the grid's edge may lie beyond it
     else:
-        out["amplitude_max"], out["peak_frequency"], out["peak_inside"] = float("nan"), float("nan"), False
+        s.put("amplitude_max", float("nan"), "rad")
+        s.put("peak_frequency", float("nan"), "rad/s")
+        s.put("peak_inside", False)
     resid = np.concatenate([col(sweep.up.residual), col(sweep.down.residual)])
-    out["settle_residual_max"] = float(np.max(resid[np.isfinite(resid)])) if np.isfinite(resid).any() else float("nan")
-    out["unsettled_points"] = int(np.sum(~np.isfinite(resid)))
+    s.put("settle_residual_max", float(np.max(resid[np.isfinite(resid)])) if np.isfinite(resid).any() else float("nan"),
+          "1")
+    s.put("unsettled_points", int(np.sum(~np.isfinite(resid))))
     periods = sweep.settle_periods.reshape(sweep.settle_periods.shape[:2] + (-1,))[:, :, lane]
-    out["settle_periods_total"] = int(np.sum(np.max(periods, axis=1)))  # up and down step together
-    return out
+    s.put("settle_periods_total", int(np.sum(np.max(periods, axis=1))))  # up and down step together
 
 
-def probe_scalars(omega: np.ndarray, up: np.ndarray, down: np.ndarray, probes: list[float], rtol: float) -> dict:
+def probe_scalars(omega: np.ndarray, up: np.ndarray, down: np.ndarray, probes: list[float], rtol: float,
+                  s: Scalars) -> None:
     """Both sweeps' amplitudes at the grid frequency nearest each probe; branches = 2 where they differ."""
-    out = {}
     for k, p in enumerate(probes):
         i = int(np.argmin(np.abs(omega - p)))
         pair = np.array([up[i], down[i]])
         differ = hysteresis_interval(omega[i:i + 1], up[i:i + 1], down[i:i + 1], rtol).size > 0
-        out.update({f"probe{k}_omega": float(omega[i]), f"probe{k}_amplitude_up": float(up[i]),
-                    f"probe{k}_amplitude_down": float(down[i]), f"probe{k}_amplitude_high": float(np.nanmax(pair)),
-                    f"probe{k}_amplitude_low": float(np.nanmin(pair)), f"probe{k}_branches": 2 if differ else 1})
-    return out
+        s.put(f"probe{k}_omega", float(omega[i]), "rad/s")
+        s.put(f"probe{k}_amplitude_up", float(up[i]), "rad")
+        s.put(f"probe{k}_amplitude_down", float(down[i]), "rad")
+        s.put(f"probe{k}_amplitude_high", float(np.nanmax(pair)), "rad")
+        s.put(f"probe{k}_amplitude_low", float(np.nanmin(pair)), "rad")
+        s.put(f"probe{k}_branches", 2 if differ else 1)
 
 
-def bend_scalars(peak: float, natural: float, rtol: float, step: float, inside: bool = True) -> dict:
+def bend_scalars(peak: float, natural: float, rtol: float, step: float, s: Scalars, inside: bool = True) -> None:
     """Where the peak lies against the linear natural frequency: hardening bends right, softening left.
 
     A shift counts only beyond rtol of the natural frequency and beyond one grid step (the
@@ -196,13 +209,9 @@ def bend_scalars(peak: float, natural: float, rtol: float, step: float, inside: 
     bend = "hardening" if shift > limit else ("softening" if shift < -limit else "linear")
     if not inside:
         bend = "no peak in range"
-    return {"linear_natural_frequency": natural, "peak_shift": shift, "bend": bend if np.isfinite(shift) else "unknown"}
-
-
-SCALAR_UNITS = {"amplitude_max": "rad", "peak_frequency": "rad/s", "linear_natural_frequency": "rad/s",
-                "peak_shift": "1", "jump_frequency_up": "rad/s", "jump_frequency_down": "rad/s", "amplitude_max_up": "rad",
-                "amplitude_max_down": "rad", "omega_at_max_up": "rad/s", "omega_at_max_down": "rad/s",
-                "settle_residual_max": "1", "hbm_fold_low": "rad/s", "hbm_fold_high": "rad/s"}
+    s.put("linear_natural_frequency", natural, "rad/s")
+    s.put("peak_shift", shift, "1")
+    s.put("bend", bend if np.isfinite(shift) else "unknown")
 
 
 def _rows(curve: str, branch: np.ndarray | int, omega, amplitude, first, phase, stable) -> dict[str, np.ndarray]:
@@ -236,25 +245,18 @@ def _concat(parts: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
 
 
 @register_kind
-class FrequencySweepKind(Kind):
+class FrequencySweepKind(BatchedKind):
     name = "frequency_sweep"
     Study = FrequencySweepStudy
-    batchable = True
-
-    def run_case(self, case: FrequencySweepStudy, backend: str | None = None) -> CaseResult:
-        result = self.run_batch([case], backend)[0]
-        if isinstance(result, Exception):
-            raise result
-        return result
+    backends = NATIVE  # its own batched RK4 in forcing phase
 
     def run_batch(self, cases: list[FrequencySweepStudy], backend: str | None = None) -> list[CaseResult | Exception]:
         """Sweeps on one frequency grid with one integration setting advance together."""
-        if backend not in (None, "native"):
-            raise ValueError(f"frequency_sweep integrates with its own batched RK4; backend {backend!r} is not used")
+        check_backend(self, backend)
         joints = [_joint(c) for c in cases]
         same = {(c.frequencies, c.integration) for c in cases}
         if len(cases) > 1 and (len(same) != 1 or not can_stack(joints)):
-            return super().run_batch(cases, backend)
+            return self.run_each(cases, backend)
         spec, grid = cases[0].integration, cases[0].frequencies.values()
         sweep = frequency_sweep(stack(joints) if len(joints) > 1 else joints[0], grid, spec.settle_periods,
                                 spec.measure_periods, spec.steps_per_period, y0=initial_states(cases),
@@ -276,42 +278,29 @@ class FrequencySweepKind(Kind):
         parts = [_rows(f"sweep_{d}", 0, w, col(getattr(sweep, d).amplitude), col(getattr(sweep, d).first_harmonic),
                        col(getattr(sweep, d).phase), np.isfinite(col(getattr(sweep, d).amplitude)))
                  for d in ("up", "down")]
-        scalars = sweep_scalars(sweep, lane, case.jump_rtol)
+        s = Scalars()
+        sweep_scalars(sweep, lane, case.jump_rtol, s)
         up, down = col(sweep.up.amplitude), col(sweep.down.amplitude)
-        scalars.update(probe_scalars(w, up, down, case.probes, case.jump_rtol))
-        units = dict(SCALAR_UNITS)
-        for k in range(len(case.probes)):
-            units.update({f"probe{k}_{q}": "rad" for q in ("amplitude_up", "amplitude_down", "amplitude_high",
-                                                           "amplitude_low")}, **{f"probe{k}_omega": "rad/s"})
+        probe_scalars(w, up, down, case.probes, case.jump_rtol, s)
         natural = _linear_natural_frequency(joint)
-        scalars.update(bend_scalars(scalars["peak_frequency"], natural, case.bend_rtol, float(w[1] - w[0]),
-                                    scalars["peak_inside"]))
+        bend_scalars(s.values["peak_frequency"], natural, case.bend_rtol, float(w[1] - w[0]), s,
+                     s.values["peak_inside"])
         if case.hbm.one_term and not isinstance(joint.torque, CableTorque):
             rows, folds = one_term_rows(joint, np.linspace(w[0], w[-1], case.hbm.points))
             parts.append(rows)
             inside = [f.omega for f in folds]
-            scalars.update(hbm_fold_count=len(inside),
-                           hbm_fold_low=min(inside) if inside else float("nan"),
-                           hbm_fold_high=max(inside) if inside else float("nan"))
+            s.put("hbm_fold_count", len(inside))
+            s.put("hbm_fold_low", min(inside) if inside else float("nan"), "rad/s")
+            s.put("hbm_fold_high", max(inside) if inside else float("nan"), "rad/s")
         if case.hbm.harmonics:
             parts.append(multi_harmonic_rows(joint, float(w[0]), float(w[-1]), case.hbm.harmonics))
         table = _concat(parts)
         table["curve"] = table["curve"].astype(str)
         table_units = {"omega": "rad/s", "amplitude": "rad", "first_harmonic": "rad", "phase": "rad"}
-        return CaseResult(Trajectory(time=None, columns=table, units=table_units), scalars, units)
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        title = stored.meta.get("title") or stored.meta.get("study", "")
-        cases = list(stored.ok_cases())
-        if not cases:
-            return []
-        return [response_figure(stored, cases, stored.store.plot_path("frequency_response.png"), title)]
-
+        return CaseResult.of(Trajectory(time=None, columns=table, units=table_units), s)
 
 def _linear_natural_frequency(joint: PendulumJoint) -> float:
     """sqrt((tau'(0) + G'(0)) / I): the small-amplitude natural frequency (any torque law)."""
-    from ..analysis.lyapunov import tangent_stiffness
-
     k = float(tangent_stiffness(joint, np.array(0.0)))
     return float(np.sqrt(k)) if k > 0 else float("nan")
 
@@ -321,58 +310,3 @@ def _joint(case: FrequencySweepStudy) -> PendulumJoint:
     joint = pendulum(case.model)
     return PendulumJoint(joint.inertia, joint.damping, joint.torque, joint.gravity,
                          Harmonic(case.forcing.amplitude, 1.0, case.forcing.phase))
-
-
-def broken(x: np.ndarray, y: np.ndarray, rel: float = 0.08) -> tuple[np.ndarray, np.ndarray]:
-    """x, y with NaN inserted where y jumps by more than ``rel`` of its range (no vertical joins)."""
-    if x.size < 2:
-        return x, y
-    gap = np.abs(np.diff(y)) > rel * (np.nanmax(y) - np.nanmin(y) or 1.0)
-    gap |= np.diff(x) > 3 * np.median(np.diff(x))
-    cut = np.flatnonzero(gap) + 1
-    return np.insert(x, cut, np.nan), np.insert(y, cut, np.nan)
-
-
-def response_figure(stored, cases, path: Path, title: str) -> Path:
-    """Amplitude and phase against frequency: sweeps as markers, harmonic balance as lines."""
-    from ..plots import MAX_LINES, pyplot, save_figure
-    plt = pyplot()
-
-    fig, (ax_a, ax_p) = plt.subplots(1, 2, figsize=(13, 4.8), constrained_layout=True)
-    for n, (row, frame, _units) in enumerate(cases[:MAX_LINES]):
-        color = f"C{n % 10}"
-        label = stored.label(row)
-        for curve, marker in (("sweep_up", "^"), ("sweep_down", "v")):
-            f = frame[frame["curve"] == curve]
-            for ax, col in ((ax_a, "amplitude"), (ax_p, "phase")):
-                ax.plot(f["omega"], f[col], marker, color=color, ms=3.5, mfc="none" if curve == "sweep_down" else color,
-                        ls="none", label=f"{label}: RK4 {curve.split('_')[1]}" if ax is ax_a else None)
-        for curve in sorted(set(frame["curve"]) - {"sweep_up", "sweep_down"}):
-            f = frame[frame["curve"] == curve]
-            for b in sorted(set(f["branch"])):
-                fb = f[f["branch"] == b].sort_values("omega")
-                for stable, style in ((True, "-"), (False, ":")):
-                    g = fb[fb["stable"] == stable]
-                    name = "one-term HBM" if curve == "hbm_one_term" else f"HBM {curve[4:]}"
-                    lab = f"{label}: {name} {'stable' if stable else 'unstable'}" if b == 0 or not stable else None
-                    for ax, col in ((ax_a, "amplitude"), (ax_p, "phase")):
-                        x, y = broken(g["omega"].to_numpy(), g[col].to_numpy())
-                        ax.plot(x, y, style, color=color, lw=1.0, alpha=0.8 if curve == "hbm_one_term" else 0.5,
-                                label=lab if ax is ax_a and len(g) else None)
-        jumps = [row.get("jump_frequency_up"), row.get("jump_frequency_down")]
-        for j in jumps:
-            if j is not None and np.isfinite(j):
-                ax_a.axvline(j, color=color, lw=0.6, ls="--", alpha=0.6)
-    ax_a.set_ylabel("amplitude [rad] (RK4: half peak-to-peak; HBM: A)")
-    ax_p.set_ylabel("phase lag of the first harmonic [rad]")
-    for ax in (ax_a, ax_p):
-        ax.set_xlabel("forcing frequency w [rad/s]")
-        ax.grid(True, alpha=0.3)
-    ax_a.set_title("amplitude (dashed verticals: jumps of the RK4 sweeps)")
-    ax_p.set_title("phase")
-    handles, labels = ax_a.get_legend_handles_labels()
-    uniq = dict(zip(labels, handles))
-    ax_a.legend(uniq.values(), uniq.keys(), fontsize=7)
-    fig.suptitle(title)
-    save_figure(fig, path)
-    return path

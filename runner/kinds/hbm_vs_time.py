@@ -21,7 +21,6 @@ A cos(w t), dropping the phase: that comparison over the first periods is report
 from __future__ import annotations
 
 from dataclasses import replace
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -30,15 +29,13 @@ from pydantic import Field
 from fmu_src.model import PolynomialTorque
 
 from ..analysis import hbm, mhbm
-from ..analysis.steady_state import Trajectory as PhaseTrajectory
-from ..analysis.steady_state import half_peak_to_peak, integrate_periods, measure_trajectory, settle_index
-from ..backends import DivergenceError, Trajectory
-from ..plots import axis_label, pyplot, save_figure
+from ..analysis.forced.measures import half_peak_to_peak, measure_trajectory
+from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory
+from ..analysis.forced.settling import integrate_until_repeating
+from ..backends import Trajectory
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
+from . import NATIVE, CaseResult, Kind, Scalars, register_kind
 from ._build import pendulum
-
-TWO_PI = 2.0 * np.pi
 
 
 class IntegrationSpec(Strict):
@@ -73,34 +70,6 @@ class HbmVsTimeStudy(StudyBase):
                                        description="periods from t = 0 of the thesis-style comparison with A cos(w t)")
 
 
-def _integrate_until_settled(joint, y0: np.ndarray, spec: IntegrationSpec):
-    """Whole periods from y0 at phase 0; returns (tau, y (n, 2), transient periods, settled)."""
-    spp, taus, ys = spec.steps_per_period, [], []
-    state, done = np.asarray(y0, dtype=float), 0
-    needed = (spec.transient_periods or 0) + spec.measure_periods
-    while True:
-        n = spec.chunk_periods if spec.transient_periods is None else needed - done
-        n = max(1, min(n, spec.max_periods - done))
-        traj = integrate_periods(joint, state, n, spp, method=spec.method, rtol=spec.rtol, atol=spec.atol,
-                                 tau0=TWO_PI * done)
-        if not np.all(np.isfinite(traj.y)) or np.max(np.abs(traj.y[:, 0])) > 1e3:
-            raise DivergenceError(f"the integration left |theta| <= 1e3 rad within {done + n} periods")
-        taus.append(traj.tau if not taus else traj.tau[1:])
-        ys.append(traj.y if not ys else traj.y[1:])
-        done, state = done + n, traj.y[-1]
-        y = np.concatenate(ys)
-        if spec.transient_periods is not None:
-            if done >= needed:
-                return np.concatenate(taus), y, spec.transient_periods, True
-            continue
-        strobe = y[::spp]
-        idx = settle_index(strobe, spec.settle_tol * float(np.max(np.ptp(y, axis=0)) or 1.0))
-        if idx is not None and done - idx >= spec.measure_periods:
-            return np.concatenate(taus), y, idx, True
-        if done >= spec.max_periods:  # not settled: measure the last periods anyway, and say so
-            return np.concatenate(taus), y, done - spec.measure_periods, False
-
-
 def _one_term(co: hbm.DuffingCoefficients | None, omega: float) -> tuple[np.ndarray, np.ndarray]:
     if co is None:
         return np.array([]), np.array([])
@@ -119,17 +88,19 @@ def _stored_samples(n: int, start: int, spp: int, max_transient: int = 40000) ->
 class HbmVsTime(Kind):
     name = "hbm_vs_time"
     Study = HbmVsTimeStudy
+    backends = NATIVE
 
     def run_case(self, case: HbmVsTimeStudy, backend: str | None = None) -> CaseResult:
         joint = pendulum(case.model, case.forcing)
         if float(joint.forcing.phase) != 0.0:
             raise ValueError("hbm_vs_time measures phases against cos(w t): give forcing.phase = 0")
         co = hbm.duffing_coefficients(joint) if isinstance(joint.torque, PolynomialTorque) else None
-        scalars: dict[str, object] = {}
+        s = Scalars()
         if co is not None and co.B0 > 0:
             try:
                 peak = hbm.peak_response(co)
-                scalars.update(peak_omega_hbm1=peak.omega, peak_amplitude_hbm1=peak.amplitude)
+                s.put("peak_omega_hbm1", peak.omega, "rad/s")
+                s.put("peak_amplitude_hbm1", peak.amplitude, "rad")
             except ValueError:
                 peak = None
         else:
@@ -156,7 +127,9 @@ class HbmVsTime(Kind):
 
         spec = case.integration
         spp = spec.steps_per_period
-        tau, y, skip, settled = _integrate_until_settled(joint, y0, spec)
+        tau, y, skip, settled = integrate_until_repeating(
+            joint, y0, spec.steps_per_period, spec.measure_periods, spec.transient_periods, spec.chunk_periods,
+            spec.max_periods, spec.settle_tol, spec.method, spec.rtol, spec.atol)
         n_per = (len(tau) - 1) // spp
         start = (n_per - spec.measure_periods) * spp
         tail = PhaseTrajectory(tau=tau[start:] - tau[start], omega=np.asarray(omega), y=y[start:])
@@ -187,61 +160,26 @@ class HbmVsTime(Kind):
             theta_thesis = a_thesis * np.cos(tau)
             columns["theta_thesis_style"] = theta_thesis
             units["theta_thesis_style"] = "rad"
-            scalars.update(amplitude_hbm1=a1, phase_hbm1=ph1, n_solutions_hbm1=int(amps1.size),
-                           rel_diff_hbm1=a1 / amp_t - 1.0,
-                           max_error_hbm1=float(np.max(np.abs(columns["error_hbm1"][start:]))),
-                           thesis_style_max_error=float(np.max(np.abs(y[window, 0] - theta_thesis[window]))))
-        scalars.update(
-            omega_forcing=omega, amplitude_time=amp_t, first_harmonic_time=amp1_t, phase_time=ph_t,
-            mean_time=float(measured.mean), amplitude_hbm=amp_h, first_harmonic_hbm=float(np.hypot(z[1], z[2])),
-            phase_hbm=float(np.arctan2(z[2], z[1])), stable_hbm=stable_h, rel_diff_hbm=amp_h / amp_t - 1.0,
-            max_error_hbm=float(np.max(np.abs(columns["error_hbm"][start:]))), transient_periods=int(skip),
-            transient_time=float(skip * TWO_PI / omega), settled=bool(settled), measure_start_time=float(t[start]))
-        scalar_units = {k: "rad" for k in ("amplitude_hbm1", "phase_hbm1", "max_error_hbm1", "thesis_style_max_error",
-                                           "amplitude_time", "first_harmonic_time", "phase_time", "mean_time",
-                                           "amplitude_hbm", "first_harmonic_hbm", "phase_hbm", "max_error_hbm",
-                                           "peak_amplitude_hbm1")}
-        scalar_units.update(omega_forcing="rad/s", peak_omega_hbm1="rad/s", transient_time="s",
-                            measure_start_time="s", rel_diff_hbm1="1", rel_diff_hbm="1")
-        scalar_units = {k: v for k, v in scalar_units.items() if k in scalars}
+            s.put("amplitude_hbm1", a1, "rad")
+            s.put("phase_hbm1", ph1, "rad")
+            s.put("n_solutions_hbm1", int(amps1.size))
+            s.put("rel_diff_hbm1", a1 / amp_t - 1.0, "1")
+            s.put("max_error_hbm1", float(np.max(np.abs(columns["error_hbm1"][start:]))), "rad")
+            s.put("thesis_style_max_error", float(np.max(np.abs(y[window, 0] - theta_thesis[window]))), "rad")
+        s.put("omega_forcing", omega, "rad/s")
+        s.put("amplitude_time", amp_t, "rad")
+        s.put("first_harmonic_time", amp1_t, "rad")
+        s.put("phase_time", ph_t, "rad")
+        s.put("mean_time", float(measured.mean), "rad")
+        s.put("amplitude_hbm", amp_h, "rad")
+        s.put("first_harmonic_hbm", float(np.hypot(z[1], z[2])), "rad")
+        s.put("phase_hbm", float(np.arctan2(z[2], z[1])), "rad")
+        s.put("stable_hbm", stable_h)
+        s.put("rel_diff_hbm", amp_h / amp_t - 1.0, "1")
+        s.put("max_error_hbm", float(np.max(np.abs(columns["error_hbm"][start:]))), "rad")
+        s.put("transient_periods", int(skip))
+        s.put("transient_time", float(skip * TWO_PI / omega), "s")
+        s.put("settled", bool(settled))
+        s.put("measure_start_time", float(t[start]), "s")
         keep = _stored_samples(len(t), start, spp)
-        return CaseResult(Trajectory(t[keep], {k: v[keep] for k, v in columns.items()}, units), scalars, scalar_units)
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        cases = list(stored.ok_cases())[:8]
-        if not cases:
-            return []
-        fig, axes = pyplot().subplots(len(cases), 3, figsize=(16, 3.8 * len(cases)), squeeze=False,
-                                 constrained_layout=True)
-        for (row, frame, units), (ax_all, ax_zoom, ax_err) in zip(cases, axes):
-            t = frame["time"].to_numpy()
-            t_meas = float(row["measure_start_time"])
-            steady = t >= t_meas - 1e-12
-            label = stored.label(row)
-            ax_all.plot(t, frame["theta"], "k-", lw=0.8, label="time integration")
-            ax_all.axvline(float(row["transient_time"]), color="C2", ls=":", lw=1.0, label="transient ends")
-            if "theta_thesis_style" in frame:  # the thesis's comparison: A cos(w t) over the first periods
-                first = t <= float(row["thesis_window_periods"]) * TWO_PI / float(row["omega_forcing"]) * (1 + 1e-12)
-                ax_all.plot(t[first], frame["theta_thesis_style"][first], "C3--", lw=0.9,
-                            label="A cos(w t), thesis Ch. 5.3 style")
-            ax_all.set_title(f"whole run: {label}")
-            ax_zoom.plot(t[steady], frame["theta"][steady], "k-", lw=2.4, alpha=0.35, label="time integration")
-            ax_zoom.plot(t[steady], frame["theta_hbm"][steady], "C0--", lw=1.2,
-                         label=f"harmonic balance, H = {row.get('harmonics')}")
-            ax_err.plot(t[steady], frame["error_hbm"][steady], "C0-", lw=1.0, label="integration - H-term")
-            if "theta_hbm1" in frame:
-                ax_zoom.plot(t[steady], frame["theta_hbm1"][steady], "C3:", lw=1.4, label="one-term A cos(wt - phi)")
-                ax_err.plot(t[steady], frame["error_hbm1"][steady], "C3-", lw=1.0, label="integration - one-term")
-            ax_zoom.set_title(f"after the transient, w = {row['omega_forcing']:.5g} rad/s")
-            ax_err.set_title("difference after the transient")
-            for ax in (ax_all, ax_zoom, ax_err):
-                ax.set_xlabel(axis_label("time", "s"))
-                ax.grid(True, alpha=0.3)
-                ax.legend(fontsize=8)
-            ax_all.set_ylabel(axis_label("theta", units.get("theta")))
-            ax_zoom.set_ylabel(axis_label("theta", units.get("theta")))
-            ax_err.set_ylabel(axis_label("difference in theta", units.get("theta")))
-        fig.suptitle(stored.meta.get("title") or stored.meta.get("study", ""))
-        path = stored.store.plot_path("hbm_vs_time.png")
-        save_figure(fig, path)
-        return [path]
+        return CaseResult.of(Trajectory(t[keep], {k: v[keep] for k, v in columns.items()}, units), s)

@@ -13,7 +13,6 @@ is the finding. The claims files hold the same published numbers with their sour
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -21,13 +20,11 @@ from pydantic import Field
 
 from fmu_src.model import CableGeometry, PolynomialTorque
 
-from ..analysis.torque_fit import fit_basis, fit_cubic
+from ..analysis.cable_fit import fit_basis, fit_cubic
 from ..backends import Trajectory
-from ..plots import MAX_LINES, axis_label, pyplot, save_figure
 from ..study.quantities import Q
 from ..study.schema import CableTorqueSpec, Strict, StudyBase
-from . import CaseResult, Kind, register_kind
-from ._actuator import title_of
+from . import NATIVE, CaseResult, Kind, Scalars, register_kind
 from ._build import torque_law
 
 
@@ -64,6 +61,7 @@ def _r2(target: np.ndarray, model: np.ndarray) -> float:
 class TorqueFit(Kind):
     name = "torque_fit"
     Study = TorqueFitStudy
+    backends = NATIVE
 
     def run_case(self, case: TorqueFitStudy, backend: str | None = None) -> CaseResult:
         spec, h = case.torque, case.fit.half_range
@@ -77,57 +75,26 @@ class TorqueFit(Kind):
                 "stiffness": stiffness, "fit_stiffness": fit.a + 3.0 * fit.y * d**2}
         units = {"delta": "rad", "torque": "N*m", "fit_torque": "N*m", "residual": "N*m",
                  "stiffness": "N*m/rad", "fit_stiffness": "N*m/rad"}
-        scalars = {
-            "fit_a": fit.a, "fit_y": fit.y, "r2": fit.r2, "rms_residual": fit.rms_residual,
-            "max_abs_residual": float(np.max(np.abs(fit.residual))),
-            "behaviour": fit.behaviour, "hardening": fit.y > 0,
-            "cubic_ratio": fit.y / fit.a,
-            "stiffness_at_zero": float(law.stiffness(0.0)),
-            "stiffness_min": float(stiffness.min()), "stiffness_max": float(stiffness.max()),
-            "torque_at_edge": float(law.torque(h)),
-            "F0_sign_change": basis.sign_change_pretension(spec.N, spec.k),
-        }
-        scalar_units = {"fit_a": "N*m/rad", "fit_y": "N*m/rad^3", "r2": "1", "rms_residual": "N*m",
-                        "max_abs_residual": "N*m", "cubic_ratio": "1/rad^2", "stiffness_at_zero": "N*m/rad",
-                        "stiffness_min": "N*m/rad", "stiffness_max": "N*m/rad", "torque_at_edge": "N*m",
-                        "F0_sign_change": "N"}
+        s = Scalars()
+        s.put("fit_a", fit.a, "N*m/rad")
+        s.put("fit_y", fit.y, "N*m/rad^3")
+        s.put("r2", fit.r2, "1")
+        s.put("rms_residual", fit.rms_residual, "N*m")
+        s.put("max_abs_residual", float(np.max(np.abs(fit.residual))), "N*m")
+        s.put("behaviour", fit.behaviour)
+        s.put("hardening", fit.y > 0)
+        s.put("cubic_ratio", fit.y / fit.a, "1/rad^2")
+        s.put("stiffness_at_zero", float(law.stiffness(0.0)), "N*m/rad")
+        s.put("stiffness_min", float(stiffness.min()), "N*m/rad")
+        s.put("stiffness_max", float(stiffness.max()), "N*m/rad")
+        s.put("torque_at_edge", float(law.torque(h)), "N*m")
+        s.put("F0_sign_change", basis.sign_change_pretension(spec.N, spec.k), "N")
         if case.published is not None:
             pub = PolynomialTorque(case.published.a, case.published.y)
             cols["published_torque"] = np.asarray(pub.torque(d), dtype=float)
             units["published_torque"] = "N*m"
-            scalars.update({
-                "a_rel_diff": _rel(fit.a, case.published.a), "y_rel_diff": _rel(fit.y, case.published.y),
-                "published_r2": _r2(torque, cols["published_torque"]),
-                "published_rms_residual": float(np.sqrt(np.mean((torque - cols["published_torque"]) ** 2))),
-            })
-            scalar_units.update({"a_rel_diff": "1", "y_rel_diff": "1", "published_r2": "1",
-                                 "published_rms_residual": "N*m"})
-        return CaseResult(Trajectory(None, cols, units), scalars, scalar_units)
-
-    def plot(self, study_dir: Path, stored) -> list[Path]:
-        plt = pyplot()
-
-        cases = list(stored.ok_cases())[:MAX_LINES]
-        fig, (ax_t, ax_r, ax_k) = plt.subplots(1, 3, figsize=(16, 4.6), constrained_layout=True)
-        for n, (row, frame, units) in enumerate(cases):
-            colour, label = f"C{n % 10}", stored.label(row)
-            ax_t.plot(frame["delta"], frame["torque"], "-", color=colour, lw=1.4, label=f"cable law, {label}")
-            ax_t.plot(frame["delta"], frame["fit_torque"], "--", color=colour, lw=1.0,
-                      label=f"fit a={row['fit_a']:.4g}, y={row['fit_y']:.4g}, R²={row['r2']:.5f}")
-            if "published_torque" in frame:
-                ax_t.plot(frame["delta"], frame["published_torque"], ":", color=colour, lw=1.6,
-                          label=f"published a={row['published.a']:.4g}, y={row['published.y']:.4g}")
-            ax_r.plot(frame["delta"], frame["residual"], color=colour, lw=1.0, label=label)
-            ax_k.plot(frame["delta"], frame["stiffness"], "-", color=colour, lw=1.2, label=f"law, {label}")
-            ax_k.plot(frame["delta"], frame["fit_stiffness"], "--", color=colour, lw=0.9)
-        units = cases[0][2] if cases else {}
-        for ax, quantity, title in ((ax_t, "torque", "torque: law (solid), fit (dashed), published (dotted)"),
-                                    (ax_r, "residual", "law minus fit"),
-                                    (ax_k, "stiffness", "stiffness d tau/d delta: law (solid), fit (dashed)")):
-            ax.set_xlabel(axis_label("deflection delta", units.get("delta", "rad")))
-            ax.set_ylabel(axis_label(quantity, units.get(quantity)))
-            ax.set_title(title, fontsize=9)
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=6)
-        fig.suptitle(title_of(stored))
-        return [save_figure(fig, stored.store.plot_path("torque_fit.png"))]
+            s.put("a_rel_diff", _rel(fit.a, case.published.a), "1")
+            s.put("y_rel_diff", _rel(fit.y, case.published.y), "1")
+            s.put("published_r2", _r2(torque, cols["published_torque"]), "1")
+            s.put("published_rms_residual", float(np.sqrt(np.mean((torque - cols["published_torque"]) ** 2))), "N*m")
+        return CaseResult.of(Trajectory(None, cols, units), s)
