@@ -1,0 +1,72 @@
+"""Run a study file from Python, the same way `cjoint run STUDY.yaml --set KEY=VALUE` does."""
+
+from __future__ import annotations
+
+import os
+import warnings
+from pathlib import Path
+from typing import Any, Mapping
+
+
+def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *,
+        overrides: Mapping[str, Any] | None = None, backend: str | None = None, executor: str = "local",
+        workers: int | None = None, scheduler: str | None = None, force: bool = False, progress: bool = True,
+        report: bool = True, reference_dir: str | os.PathLike[str] | None = None, **dotted: Any):
+    """Run one study file into ``out/<study name>/`` and return its summary (``.folder`` is the study folder).
+
+    Overrides are the command line's ``--set``: dotted keys in ``overrides`` or as keyword
+    arguments, with ``__`` for the dot (``model__damping=0.01``) or unpacked
+    (``**{"model.damping": 0.01}``). A string value is read like ``--set`` reads it, so
+    ``"22 N*mm*s/rad"`` is a quantity and ``"0.01"`` a number.
+
+        >>> s = cjoint.run("studies/thesis/fig4_2_linear_tau2.yaml", out="results",
+        ...                **{"model.damping": 0.01})                        # doctest: +SKIP
+        >>> s.ok, s.failed, s.folder                                         # doctest: +SKIP
+        (1, 0, PosixPath('results/fig4_2_linear_tau2'))
+
+    Cases whose results are stored with the same inputs are reused unless ``force``.
+    Writes report.html and the results folder's index.html unless ``report=False``
+    (``reference_dir``: the claims files, default results/reference/ of the project).
+    Invalid files or overrides raise ``runner.study.StudyError`` before anything is written;
+    failed cases give a warning (their errors are in ``cjoint.load(s.folder)["error"]``);
+    an interrupted run keeps the finished cases and raises KeyboardInterrupt.
+    """
+    from runner.claims import claims_of_study
+    from runner.execute import RunOptions
+    from runner.paths import REFERENCE_DIR
+    from runner.run import run_study
+    from runner.study import Problem, StudyError, load_studies
+
+    path = Path(path)
+    if path.is_dir():
+        raise StudyError([Problem(path, None, "", "cjoint.run takes one study file; call it once per file")])
+    if workers is not None and workers < 1:
+        raise ValueError("workers must be >= 1")
+    values = {**dict(overrides or {}), **{key.replace("__", "."): value for key, value in dotted.items()}}
+    studies = load_studies([path], dict(_override(key, value) for key, value in values.items()))
+    study = studies[0]
+    reference = Path(reference_dir) if reference_dir is not None else REFERENCE_DIR
+    if study.spec.reference:  # a broken claims file stops the run before anything is written, as in the CLI
+        claims_of_study(study.name, study.spec.reference, reference)
+    opts = RunOptions(executor=executor, workers=workers or os.cpu_count(), scheduler=scheduler, force=force,
+                      backend=backend, progress=progress)
+    summary = run_study(study, Path(out), opts)
+    if summary.interrupted:
+        raise KeyboardInterrupt(f"{summary.line()}: finished cases are kept; run again to resume")
+    if report:
+        from runner.report import write_reports
+
+        write_reports(Path(out), reference)
+    if summary.failed:
+        warnings.warn(f"{summary.failed} of {summary.cases} cases of {summary.name} failed; their errors are in "
+                      f"the 'error' column of cjoint.load({str(summary.folder)!r})", RuntimeWarning, stacklevel=2)
+    return summary
+
+
+def _override(key: str, value: Any) -> tuple[str, Any]:
+    """Check the key as ``--set`` does; read a string value as ``--set`` reads it (a YAML scalar)."""
+    from runner.study import parse_override
+
+    if isinstance(value, str):
+        return parse_override(f"{key}={value}")
+    return parse_override(f"{key}=")[0], value

@@ -1,0 +1,144 @@
+"""Stored results as pandas DataFrames that carry their units and their study (for notebooks and export).
+
+The Parquet files keep each column's unit in the field metadata, which pandas drops on
+read; here it is put back in ``DataFrame.attrs["units"]`` (column -> unit, only the
+columns that have one), with the study's name, kind, fixed parameters, swept parameters
+and provenance beside it, so a frame handed to a plot or another tool still says what
+its numbers are. Reads only; nothing here writes.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import pyarrow.parquet as pq
+
+from .store import META_KEY, StudyStore
+
+# manifest columns that describe the run of a case, neither parameters nor results
+BOOKKEEPING = ("case", "status", "error", "wall_time_s", "cached", "key")
+
+
+def study_store(study_dir: Path | str) -> StudyStore:
+    """The store of a finished study folder; a clear error when the folder holds no manifest."""
+    study_dir = Path(study_dir)
+    if not study_dir.is_dir():
+        raise FileNotFoundError(f"no such study folder: {study_dir}")
+    store = StudyStore(study_dir.parent, study_dir.name)
+    if not store.manifest_path.is_file():
+        hint = ""
+        if any((p / "cases.parquet").is_file() for p in study_dir.iterdir() if p.is_dir()):
+            hint = " (this looks like a results folder: pass one of its study folders)"
+        raise FileNotFoundError(f"{study_dir} is not a study folder: no cases.parquet{hint}")
+    return store
+
+
+def _units(schema) -> dict[str, str]:
+    """column -> unit from Parquet field metadata (columns without a unit are left out)."""
+    out = {}
+    for f in schema:
+        unit = (f.metadata or {}).get(b"unit", b"").decode()
+        if unit:
+            out[f.name] = unit
+    return out
+
+
+def _meta(schema) -> dict[str, Any]:
+    raw = (schema.metadata or {}).get(META_KEY)
+    return json.loads(raw) if raw else {}
+
+
+def manifest_frame(study_dir: Path | str) -> pd.DataFrame:
+    """The manifest (one row per case) with units, study description and provenance in ``attrs``.
+
+    attrs keys: ``units``, ``study`` (name), ``kind``, ``title``, ``source``, ``reference``,
+    ``swept`` (swept parameter columns), ``parameters`` (parameter column -> value, for those
+    equal in every case), ``scalars`` (derived result columns), ``provenance`` (provenance.json).
+    """
+    store = study_store(study_dir)
+    table = pq.read_table(store.manifest_path)
+    frame = table.to_pandas()
+    meta = _meta(table.schema)
+    scalars = _scalar_names(store, frame)
+    parameters = {}
+    for column in frame.columns:
+        if column in BOOKKEEPING or column in scalars:
+            continue
+        values = frame[column].dropna().unique()
+        if len(values) <= 1:  # the same in every case (or never set): a fixed parameter of the study
+            parameters[column] = _plain(values[0]) if len(values) else None
+    frame.attrs.update({
+        "units": _units(table.schema),
+        "study": meta.get("study", store.name),
+        "kind": meta.get("kind"),
+        "title": meta.get("title"),
+        "source": meta.get("source"),
+        "reference": meta.get("reference"),
+        "swept": list(meta.get("swept", [])),
+        "parameters": parameters,
+        "scalars": [c for c in frame.columns if c in scalars],
+        "provenance": _provenance(store),
+    })
+    return frame
+
+
+def case_frame(study_dir: Path | str, case: int) -> pd.DataFrame:
+    """One case's stored columns (time series or table) with ``attrs``: ``units``, ``study``,
+    ``case``, ``kind``, ``scalars`` (the case's derived scalars) and ``scalar_units``."""
+    store = study_store(study_dir)
+    case = int(case)
+    path = store.case_path(case)
+    if not path.is_file():
+        raise FileNotFoundError(_missing_case(store, case))
+    table = pq.read_table(path)
+    frame = table.to_pandas()
+    meta = _meta(table.schema)
+    frame.attrs.update({
+        "units": _units(table.schema),
+        "study": meta.get("study", store.name),
+        "case": case,
+        "kind": meta.get("kind"),
+        "scalars": dict(meta.get("scalars", {})),
+        "scalar_units": dict(meta.get("scalar_units", {})),
+    })
+    return frame
+
+
+def case_numbers(study_dir: Path | str) -> list[int]:
+    """The cases that have a stored file, in order."""
+    store = study_store(study_dir)
+    return sorted(int(p.stem.split("-")[1]) for p in (store.dir / "cases").glob("case-*.parquet"))
+
+
+def _missing_case(store: StudyStore, case: int) -> str:
+    manifest = pq.read_table(store.manifest_path, columns=["case", "status", "error"]).to_pandas()
+    row = manifest[manifest["case"] == case]
+    if row.empty:
+        cases = manifest["case"].tolist()
+        span = f"{min(cases)}..{max(cases)}" if cases else "none"
+        return f"study {store.name} has no case {case} (cases {span})"
+    status, error = row.iloc[0]["status"], row.iloc[0]["error"]
+    return f"case {case} of study {store.name} has no stored file (status {status}{': ' + error if error else ''})"
+
+
+def _scalar_names(store: StudyStore, manifest: pd.DataFrame) -> set[str]:
+    """Derived scalars, as the case files' metadata names them (the manifest alone cannot tell them apart)."""
+    names: set[str] = set()
+    for case in manifest["case"]:
+        path = store.case_path(int(case))
+        if path.is_file():
+            names.update(_meta(pq.read_schema(path)).get("scalars", {}))
+    return names
+
+
+def _provenance(store: StudyStore) -> dict[str, Any]:
+    path = store.dir / "provenance.json"
+    return json.loads(path.read_text()) if path.is_file() else {}
+
+
+def _plain(value: Any) -> Any:
+    """numpy scalars -> Python scalars, so attrs print and serialise plainly."""
+    return value.item() if hasattr(value, "item") else value
