@@ -11,11 +11,11 @@ if TYPE_CHECKING:  # pandas is imported on first call, not on `import cjoint`
 StudyDir = Union[str, "os.PathLike[str]", Any]  # a path, or what cjoint.run returned (has .folder)
 
 
-def _folder(study_dir: StudyDir) -> "os.PathLike[str] | str":
+def _folder(study_dir: StudyDir) -> os.PathLike[str] | str:
     return getattr(study_dir, "folder", study_dir)
 
 
-def load(study_dir: StudyDir) -> "pd.DataFrame":
+def load(study_dir: StudyDir) -> pd.DataFrame:
     """The manifest of a finished study: one row per case (status, error, parameters, derived scalars).
 
     ``attrs``: ``units`` (column -> SI unit, for the columns that have one), ``study`` (name),
@@ -35,7 +35,7 @@ def load(study_dir: StudyDir) -> "pd.DataFrame":
     return manifest_frame(_folder(study_dir))
 
 
-def load_case(study_dir: StudyDir, case: int) -> "pd.DataFrame":
+def load_case(study_dir: StudyDir, case: int) -> pd.DataFrame:
     """One case's stored columns (a time series with ``time`` first, or a kind's table).
 
     ``case`` is the manifest's ``case`` number. ``attrs``: ``units``, ``study``, ``case``,

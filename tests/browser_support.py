@@ -57,12 +57,12 @@ PROBE = """
   }
   const pre = document.createElement("pre");
   pre.hidden = true;  // takes no room: the screenshot of this copy is the page as written
-  pre.id = "%s";
+  pre.id = "PROBE_ID";
   pre.textContent = JSON.stringify({width: innerWidth, client_width: document.documentElement.clientWidth,
                                     tables: tables});
   document.body.appendChild(pre);
 })();</script>
-""" % PROBE_ID
+""".replace("PROBE_ID", PROBE_ID)
 
 
 def chromium() -> str | None:
@@ -120,7 +120,7 @@ def verdict_layout(exe: str, profile: Path, page: Path, png: Path | None = None)
         done = _run(exe, profile, [*shot, "--dump-dom", probe.resolve().as_uri()])
     finally:
         probe.unlink(missing_ok=True)
-    found = re.search(rf'<pre[^>]*\bid="{PROBE_ID}"[^>]*>(.*?)</pre>', done.stdout, re.S)
+    found = re.search(rf'<pre[^>]*\bid="{PROBE_ID}"[^>]*>(.*?)</pre>', done.stdout, re.DOTALL)
     if not found:
         raise RuntimeError(f"chromium printed no layout for {page} (exit {done.returncode}): {done.stderr[-2000:]}")
     if png is not None and not png.is_file():

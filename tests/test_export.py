@@ -8,8 +8,8 @@ import json
 
 import pandas as pd
 import pytest
-
 from results_support import run_tiny
+
 from runner.commands import export
 from runner.store import StoreError
 

@@ -9,9 +9,9 @@ import warnings
 
 import numpy as np
 import pytest
+from results_support import TINY, closed_form
 
 import cjoint
-from results_support import TINY, closed_form
 from runner.study import StudyError
 
 

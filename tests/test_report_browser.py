@@ -18,8 +18,8 @@ import shutil
 from pathlib import Path
 
 import pytest
-
 from browser_support import HEIGHT, WIDTH, Layout, chromium, rgb, verdict_layout
+
 from runner.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -90,7 +90,7 @@ def _check_verdicts_visible(page: str, layout: Layout, png: Path) -> None:
         pixels = image.convert("RGB")
         checked = 0
         for c in table.cells:
-            left, top, right, bottom = c.rect
+            left, top, _, bottom = c.rect
             colour = rgb(c.background)
             if colour is None or bottom > HEIGHT - 2:
                 continue

@@ -17,7 +17,6 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
-
 from results_support import run_tiny
 
 pl = pytest.importorskip("polars")
