@@ -115,3 +115,21 @@ def test_import_is_light():
     code = "import sys, cjoint; print(sorted(m for m in ('pandas', 'pyarrow', 'runner.run') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_the_documented_names_and_attrs_exist(run):
+    """docs/python-api.md names only functions and attrs keys that exist."""
+    import re
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parent.parent / "docs" / "python-api.md").read_text()
+    for name in set(re.findall(r"cjoint\.(\w+)\(", doc)):
+        assert callable(getattr(cjoint, name, None)), name
+    _, summary = run
+    documented = {"manifest": "`cjoint.load(STUDY_DIR)`", "case": "`cjoint.load_case(STUDY_DIR, i)`"}
+    frames = {"manifest": cjoint.load(summary), "case": cjoint.load_case(summary, 0)}
+    for part, start in documented.items():
+        section = doc[doc.index(start):].split("\n- ", 1)[0]
+        keys = set(re.findall(r"`(\w+)`", section.split("attrs", 1)[1]))
+        assert keys, part
+        assert keys <= set(frames[part].attrs), (part, keys - set(frames[part].attrs))
