@@ -133,3 +133,10 @@ def test_the_documented_names_and_attrs_exist(run):
         keys = set(re.findall(r"`(\w+)`", section.split("attrs", 1)[1]))
         assert keys, part
         assert keys <= set(frames[part].attrs), (part, keys - set(frames[part].attrs))
+
+
+def test_python_dash_m_cjoint_is_the_command():
+    out = subprocess.run([sys.executable, "-m", "cjoint", "validate", "--help"], capture_output=True, text=True,
+                         check=False)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("usage: cjoint validate")
