@@ -23,11 +23,17 @@ PROBE_ID = "cjoint-layout-probe"
 # Runs after the page has been laid out; reports, for every table with a "verdict" header, whether the
 # header and each verdict cell lie inside the viewport and inside every box that clips them (a scrolling
 # .wide box clips what is scrolled off to its right).
-PROBE = """
+PROBE = r"""
 <script>(function () {
   function where(el) {
     const r = el.getBoundingClientRect(), s = getComputedStyle(el);
-    const out = {rect: [r.left, r.top, r.right, r.bottom], bg: s.backgroundColor, text: el.textContent.trim(), why: ""};
+    const out = {rect: [r.left, r.top, r.right, r.bottom], text: el.textContent.trim(), why: "", bg: "", paint: null};
+    for (const e of [el, ...el.querySelectorAll("*")]) {  // the cell's colour, or its badge's
+      const bg = getComputedStyle(e).backgroundColor, p = e.getBoundingClientRect();
+      if (bg && bg !== "transparent" && !/^rgba\(.*,\s*0\)$/.test(bg) && p.width > 4 && p.height > 4) {
+        out.bg = bg; out.paint = [p.left, p.top, p.right, p.bottom]; break;
+      }
+    }
     if (r.width <= 0 || r.height <= 0 || s.visibility === "hidden") { out.why = "not drawn"; return out; }
     const right = document.documentElement.clientWidth;
     if (r.left < -0.5 || r.right > right + 0.5) {
@@ -85,7 +91,8 @@ def _run(exe: str, profile: Path, args: list[str]) -> subprocess.CompletedProces
 class VerdictCell:
     text: str
     rect: tuple[float, float, float, float]  # left, top, right, bottom in CSS px from the page's top left
-    background: str  # computed CSS colour, "rgb(r, g, b)" or "rgba(0, 0, 0, 0)"
+    background: str  # the cell's (or its badge's) computed CSS colour "rgb(r, g, b)"; "" when it has none
+    painted: tuple[float, float, float, float] | None  # the box drawn in that colour (the cell or its badge)
     hidden_because: str  # "" when the cell is drawn where a reader sees it at this width
 
 
@@ -128,7 +135,7 @@ def verdict_layout(exe: str, profile: Path, page: Path, png: Path | None = None)
     data = json.loads(unescape(found.group(1)))
 
     def cell(d: dict) -> VerdictCell:
-        return VerdictCell(d["text"], tuple(d["rect"]), d["bg"], d["why"])
+        return VerdictCell(d["text"], tuple(d["rect"]), d["bg"], tuple(d["paint"]) if d["paint"] else None, d["why"])
 
     tables = [VerdictTable(t["id"], t["headers"], cell(t["header"]), [cell(c) for c in t["cells"]], t["table_width"])
               for t in data["tables"]]

@@ -74,7 +74,8 @@ def test_screenshots_are_1280_wide(pages):
             assert len(image.convert("L").resize((64, 64)).getcolors(4096)) > 2, f"{page}: blank screenshot"
 
 
-def _check_verdicts_visible(page: str, layout: Layout, png: Path) -> None:
+def _check_verdicts_visible(page: str, layout: Layout, png: Path) -> int:
+    """Assert every verdict is visible; returns how many verdicts were also found in the screenshot."""
     from PIL import Image
 
     assert layout.width == WIDTH
@@ -86,31 +87,31 @@ def _check_verdicts_visible(page: str, layout: Layout, png: Path) -> None:
     hidden += [f"row {i} ({c.text}): {c.hidden_because}" for i, c in enumerate(table.cells) if c.hidden_because]
     assert not hidden, (f"{page}: verdicts not visible at {WIDTH} px, table {table.width:.0f} px wide, columns "
                         f"{table.headers}:\n  " + "\n  ".join(hidden[:8]))
-    with Image.open(png) as image:  # the screenshot shows the verdict cells where the layout says they are
+    checked = 0
+    with Image.open(png) as image:  # the screenshot shows the verdicts' colours where the layout puts them
         pixels = image.convert("RGB")
-        checked = 0
         for c in table.cells:
-            left, top, _, bottom = c.rect
             colour = rgb(c.background)
-            if colour is None or bottom > HEIGHT - 2:
+            if colour is None or c.painted is None or c.painted[3] > HEIGHT - 2:
                 continue
-            x, y = int(left) + 2, int(top) + 2  # inside the cell's padding, away from the word
+            x, y = int(c.painted[0]) + 2, int(c.painted[1]) + 2  # inside the coloured box, away from the word
             seen = pixels.getpixel((x, y))
             assert all(abs(a - b) <= 4 for a, b in zip(seen, colour)), (
-                f"{page}: verdict cell {c.text!r} at ({x}, {y}) should show {colour}, the screenshot shows {seen}")
+                f"{page}: verdict {c.text!r} at ({x}, {y}) should show {colour}, the screenshot shows {seen}")
             checked += 1
-        if table.cells[0].rect[3] <= HEIGHT - 2 and rgb(table.cells[0].background) is not None:
-            assert checked > 0
+    return checked
 
 
 @pytest.mark.parametrize("page", [p for p in PAGES if p != "index.html"])
 def test_study_report_shows_every_verdict_at_1280(pages, page):
-    _check_verdicts_visible(page, *pages[page])
+    # a report's verdict table is near the top: its verdicts' colours must be in the 900 px screenshot
+    assert _check_verdicts_visible(page, *pages[page]) > 0, f"{page}: no coloured verdict above the fold"
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="issue 16: the index's claim table puts verdict 7th of 10 columns; with "
-                                       "claims of real length the table is wider than 1280 px and the verdict "
-                                       "column is scrolled off inside its .wide box (runner/report/index.py "
-                                       "write_index, runner/report/study.py VERDICT_HEADERS/verdict_rows)")
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="issue 16: the index's claim table puts verdict 7th of 10 columns; with claims of real "
+                          "length the table is wider than 1280 px and the verdict column is scrolled off inside "
+                          "its .wide box (runner/report/index.py write_index, runner/report/study.py "
+                          "VERDICT_HEADERS/verdict_rows)")
 def test_index_shows_every_verdict_at_1280(pages):
     _check_verdicts_visible("index.html", *pages["index.html"])
