@@ -7,7 +7,7 @@ import importlib
 import os
 import sys
 
-COMMANDS = ("run", "validate", "schema", "report", "diff", "fmu")
+COMMANDS = ("run", "validate", "schema", "report", "diff", "fmu", "export")
 LIMITED = ("run", "validate")  # the commands that read study files get --max-cases / --max-steps
 MAX_SHOWN_PROBLEMS = 40  # over all files; each file already reports at most a handful
 MAX_MESSAGE_CHARS = 400

@@ -103,9 +103,10 @@ def test_not_a_study_folder_exits_2(study, tmp_path, capsys):
     assert cjoint_export(tmp_path / "missing") == 2
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="`export` is not yet in runner/cli.py COMMANDS (one line, added by the CLI's owner)")
-def test_export_is_a_cjoint_command():
-    from runner.cli import COMMANDS
+def test_export_is_a_cjoint_command(study, tmp_path):
+    """The real entry point (runner.cli.main) knows the command and writes the files."""
+    from runner.cli import main
 
-    assert "export" in COMMANDS
+    out = tmp_path / "via-cli"
+    assert main(["export", str(study), "--out", str(out)]) == 0
+    assert (out / "cases.csv").is_file() and (out / "units.json").is_file()
