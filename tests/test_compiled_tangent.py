@@ -27,8 +27,17 @@ from scipy.integrate import solve_ivp
 
 pytest.importorskip("numba")
 
-from fmu_src.model import CableTorque, Gravity, Harmonic, PendulumJoint, PolynomialTorque, rk4_step  # noqa: E402
-from fmu_src.model import compiled, compiled_tangent as ct, tangent_math as tm  # noqa: E402
+from fmu_src.model import (
+    CableTorque,
+    Gravity,
+    Harmonic,
+    PendulumJoint,
+    PolynomialTorque,
+    compiled,
+    rk4_step,
+)
+from fmu_src.model import compiled_tangent as ct
+from fmu_src.model import tangent_math as tm
 
 TWO_PI = 2.0 * np.pi
 GRAVITY = ("exact", "taylor", "off")

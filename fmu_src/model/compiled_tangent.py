@@ -28,16 +28,22 @@ Entry points, all taking a joint and states y0 of shape (2,) or (2, *batch):
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
 from . import compiled
 from .forcing import Harmonic
 from .systems import PendulumJoint
+from .tangent_math import (
+    coefficients,
+    forcing_table,
+    step_matrix,
+    step_state,
+    step_tangent,
+)
 from .torque import CableTorque
-from .tangent_math import coefficients, forcing_table, step_matrix, step_state, step_tangent
 
 numba = compiled.numba
 _jit = compiled._jit
