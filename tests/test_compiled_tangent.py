@@ -219,6 +219,28 @@ def test_ueda_and_thesis_chaotic_exponents():
     assert np.all(chaos.exponent > 0.02) and np.ptp(chaos.exponent) < 0.3 * np.mean(chaos.exponent)
 
 
+@pytest.mark.slow
+def test_long_chaotic_runs_agree_with_numpy_within_their_statistical_spread():
+    """600 periods x 128 steps of the numpy Benettin estimate (~40 s) for Ueda and tau1 at T0 = 26, w = 1.
+
+    After ~60 periods the two runs are different trajectories on one attractor, so their
+    exponents are two samples of the finite-time exponent's distribution. Its spread is
+    measured here with the kernel over 64 starts (sigma ~0.005 1/s); the numpy estimate
+    must lie within 4 sigma of the kernel ensemble's mean.
+    """
+    from runner.analysis.lyapunov import largest_lyapunov
+
+    both = PendulumJoint(1.0, np.array([0.05, 0.0295]), PolynomialTorque(np.array([0.0, 1.8356288902]),
+                         np.array([1.0, 2.5743876963])), forcing=Harmonic(np.array([7.5, 26.0]), 1.0))
+    want = largest_lyapunov(both, np.array([1.0, 0.0]), transient_periods=100, periods=600,
+                            steps_per_period=128).exponent
+    starts = np.array([np.linspace(0.5, 1.5, 64), np.zeros(64)])
+    for k, j in enumerate((UEDA, tau1(26.0, 1.0))):
+        ensemble = ct.lyapunov(j, starts, 600, 128, transient_periods=100).exponent
+        assert abs(want[k] - ensemble.mean()) <= 4.0 * ensemble.std()
+        assert want[k] > 0.05
+
+
 def test_period_one_exponent_is_the_floquet_value():
     j = tau1(5.5, 2.1)
     orbit = ct.stroboscopic(j, np.array([1.8, 0.0]), 300, 128, threads=1).state
@@ -256,6 +278,30 @@ def test_batch_shapes_threads_and_escaped_lanes():
     blown = ct.stroboscopic(replace(UEDA, torque=PolynomialTorque(1.0, np.array([1.0, -5.0])),
                                     forcing=Harmonic(20.0, 1.0)), y0, 4, 64, threads=1)
     assert np.all(np.isfinite(blown.points[:, :, 0])) and np.isnan(blown.extent[1])
+
+
+def test_kernel_calls_in_blocks_give_the_same_numbers_and_check_between_them(monkeypatch):
+    j = tau1(np.array([26.0, 5.5]), 1.0)
+    y0 = np.array([0.8, 0.0])
+    whole_l = ct.lyapunov(j, y0, 12, 64, record_every=3, threads=1)
+    whole_s = ct.stroboscopic(j, y0, 12, 64, extent_from=5, threads=1)
+    monkeypatch.setattr(ct, "STEPS_PER_CALL", 2 * 64 * 2)  # two periods of both cases per call
+    seen = []
+    parts_l = ct.lyapunov(j, y0, 12, 64, record_every=3, threads=1, check=seen.append)
+    assert seen == [3, 6, 9, 12]  # blocks rounded up to whole records
+    seen.clear()
+    parts_s = ct.stroboscopic(j, y0, 12, 64, extent_from=5, threads=1, check=seen.append)
+    assert seen == [2, 4, 6, 8, 10, 12]
+    np.testing.assert_array_equal(parts_l.running, whole_l.running)
+    np.testing.assert_array_equal(parts_s.points, whole_s.points)
+    np.testing.assert_array_equal(parts_s.low, whole_s.low)
+    np.testing.assert_array_equal(parts_s.high, whole_s.high)
+
+    def stop(done):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        ct.lyapunov(j, y0, 12, 64, threads=1, check=stop)
 
 
 def test_without_numba_the_entry_points_run_the_same_arithmetic_with_numpy(monkeypatch):

@@ -1,8 +1,8 @@
 """Compiled (numba) RK4 of the forced PendulumJoint with its variational equations, batched over cases.
 
 Why: Newton shooting, Floquet multipliers and the largest Lyapunov exponent integrate the
-joint together with its tangent dynamics; on the vectorised numpy RK4 that costs ~40 numpy
-calls per stage whatever the batch, so the Lyapunov exponent of one chaotic case took
+joint together with its tangent dynamics; on the vectorised numpy RK4 that costs ~100 numpy
+calls per step whatever the batch (0.4 ms a step), so the exponent of one chaotic case took
 minutes. These kernels advance each case in compiled code (in parallel over cases when
 asked), in the forcing phase tau = w t of ``steady_state.integrate_periods``: RK4 steps of
 h = 2 pi / steps_per_period, step i at tau0 + i h, tangent vectors stepped by RK4 alongside
