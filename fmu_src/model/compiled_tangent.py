@@ -120,57 +120,99 @@ def _monodromy_case(law, grav, q, y, nper, tab, spp, h, mats, j):
     mats[j, 0, 0], mats[j, 0, 1], mats[j, 1, 0], mats[j, 1, 1] = x11, x12, x21, x22
 
 
-# Case loops, serial and parallel (worker processes use the serial ones and never compile the
-# others). ``literally``: each (law, gravity) pair compiles its own loop, on first use, in which
-# both codes are constants, so the step functions lose the other branches and LLVM inlines them
-# (with the branches present the step is a call per step and the kernel ran ~2x slower).
+# One case with the law and gravity codes as constants: each (law, gravity) pair compiles its own
+# case kernel, in which the step functions lose the other branches and LLVM inlines them (with the
+# branches present a step is a function call and the kernel ran ~2x slower). Dispatching here, not
+# with numba.literally at the Python entry, keeps a call's overhead at microseconds (literally
+# re-types every call from Python: ~30 ms each, which shooting would pay per Newton iteration).
+
+@_jit()
+def _strobe_one(law, grav, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j):
+    if law == 0:
+        if grav == 0:
+            _strobe_case(0, 0, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+        elif grav == 1:
+            _strobe_case(0, 1, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+        else:
+            _strobe_case(0, 2, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+    elif grav == 0:
+        _strobe_case(1, 0, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+    elif grav == 1:
+        _strobe_case(1, 1, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+    else:
+        _strobe_case(1, 2, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+
+
+@_jit()
+def _lyapunov_one(law, grav, q, y, tv, tab, spp, h, nper, logs, j):
+    if law == 0:
+        if grav == 0:
+            _lyapunov_case(0, 0, q, y, tv, tab, spp, h, nper, logs, j)
+        elif grav == 1:
+            _lyapunov_case(0, 1, q, y, tv, tab, spp, h, nper, logs, j)
+        else:
+            _lyapunov_case(0, 2, q, y, tv, tab, spp, h, nper, logs, j)
+    elif grav == 0:
+        _lyapunov_case(1, 0, q, y, tv, tab, spp, h, nper, logs, j)
+    elif grav == 1:
+        _lyapunov_case(1, 1, q, y, tv, tab, spp, h, nper, logs, j)
+    else:
+        _lyapunov_case(1, 2, q, y, tv, tab, spp, h, nper, logs, j)
+
+
+@_jit()
+def _monodromy_one(law, grav, q, y, nper, tab, spp, h, mats, j):
+    if law == 0:
+        if grav == 0:
+            _monodromy_case(0, 0, q, y, nper, tab, spp, h, mats, j)
+        elif grav == 1:
+            _monodromy_case(0, 1, q, y, nper, tab, spp, h, mats, j)
+        else:
+            _monodromy_case(0, 2, q, y, nper, tab, spp, h, mats, j)
+    elif grav == 0:
+        _monodromy_case(1, 0, q, y, nper, tab, spp, h, mats, j)
+    elif grav == 1:
+        _monodromy_case(1, 1, q, y, nper, tab, spp, h, mats, j)
+    else:
+        _monodromy_case(1, 2, q, y, nper, tab, spp, h, mats, j)
+
+
+# Case loops, serial and parallel (worker processes use the serial ones and never compile the others).
 
 @_jit()
 def _strobe_serial(law, grav, q, y, tab, spp, h, nper, extent_from, points, lo, hi):
-    numba.literally(law)
-    numba.literally(grav)
     for j in range(q.shape[0]):
-        _strobe_case(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+        _strobe_one(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, j)
 
 
 @_jit(parallel=True)
 def _strobe_parallel(law, grav, q, y, tab, spp, h, nper, extent_from, points, lo, hi):
-    numba.literally(law)
-    numba.literally(grav)
     for j in prange(q.shape[0]):
-        _strobe_case(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+        _strobe_one(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, j)
 
 
 @_jit()
 def _lyapunov_serial(law, grav, q, y, tv, tab, spp, h, nper, logs):
-    numba.literally(law)
-    numba.literally(grav)
     for j in range(q.shape[0]):
-        _lyapunov_case(law, grav, q[j], y, tv, tab, spp, h, nper, logs, j)
+        _lyapunov_one(law, grav, q[j], y, tv, tab, spp, h, nper, logs, j)
 
 
 @_jit(parallel=True)
 def _lyapunov_parallel(law, grav, q, y, tv, tab, spp, h, nper, logs):
-    numba.literally(law)
-    numba.literally(grav)
     for j in prange(q.shape[0]):
-        _lyapunov_case(law, grav, q[j], y, tv, tab, spp, h, nper, logs, j)
+        _lyapunov_one(law, grav, q[j], y, tv, tab, spp, h, nper, logs, j)
 
 
 @_jit()
 def _monodromy_serial(law, grav, q, y, nper, tab, spp, h, mats):
-    numba.literally(law)
-    numba.literally(grav)
     for j in range(q.shape[0]):
-        _monodromy_case(law, grav, q[j], y, nper, tab, spp, h, mats, j)
+        _monodromy_one(law, grav, q[j], y, nper, tab, spp, h, mats, j)
 
 
 @_jit(parallel=True)
 def _monodromy_parallel(law, grav, q, y, nper, tab, spp, h, mats):
-    numba.literally(law)
-    numba.literally(grav)
     for j in prange(q.shape[0]):
-        _monodromy_case(law, grav, q[j], y, nper, tab, spp, h, mats, j)
+        _monodromy_one(law, grav, q[j], y, nper, tab, spp, h, mats, j)
 
 
 # --------------------------------------------------------------------------- batches

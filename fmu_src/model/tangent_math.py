@@ -25,16 +25,21 @@ except ImportError:  # pragma: no cover - exercised only where numba is absent
     _overload = None
 
 
-def _jitable(f):
+def _jitable(f=None, *, inline: str = "never"):
     """Plain Python when called from Python (arrays of cases), compiled when called from a kernel.
 
-    ``prefer_literal``: a kernel passes the law as a constant, so each law compiles its own small
-    function with the other law's branch removed, which LLVM then inlines into the step loop (with
-    the cable code present, the polynomial kernel is not inlined and runs ~3x slower).
+    ``prefer_literal``: a kernel passes the law and gravity codes as constants, so each pair
+    compiles its own small function with the other branches removed. ``inline="always"``
+    (the RK4 steps, straight-line code) splices the step into the kernel's loop at numba's
+    level, which LLVM alone does not do for steps with a sine (a call per step, ~30% slower).
     """
-    if _overload is not None:
-        _overload(f, jit_options={"error_model": "numpy"}, prefer_literal=True, strict=False)(lambda *a: f)
-    return f
+    def wrap(fn):
+        if _overload is not None:
+            _overload(fn, jit_options={"error_model": "numpy"}, prefer_literal=True, strict=False,
+                      inline=inline)(lambda *a: fn)
+        return fn
+
+    return wrap if f is None else wrap(f)
 
 
 # Columns of the coefficient table (per case). Polynomial: a', y', 3 y'. Cable: N^2 k', N F0', l3, lam, lam1, l(0).
@@ -162,7 +167,7 @@ def stage(law, grav, q, th, om, cs, sn):
     return om * q[Q_IW], force - q[Q_B] * om - g - t, gk + tk
 
 
-@_jitable
+@_jitable(inline="always")
 def step_state(law, grav, q, th, om, h, tab, m):
     """One RK4 step of the state at stage phases tab[m], tab[m + 1], tab[m + 2] (m = 2 i)."""
     hh, h6 = 0.5 * h, h / 6.0
@@ -173,7 +178,7 @@ def step_state(law, grav, q, th, om, h, tab, m):
     return th + h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4), om + h6 * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
 
 
-@_jitable
+@_jitable(inline="always")
 def step_tangent(law, grav, q, th, om, v, u, h, tab, m):
     """One RK4 step of the state and one tangent vector (v, u) = (d theta, d omega).
 
@@ -197,7 +202,7 @@ def step_tangent(law, grav, q, th, om, v, u, h, tab, m):
             v + h6 * (c1 + 2.0 * c2 + 2.0 * c3 + c4), u + h6 * (d1 + 2.0 * d2 + 2.0 * d3 + d4))
 
 
-@_jitable
+@_jitable(inline="always")
 def step_matrix(law, grav, q, th, om, x11, x21, x12, x22, h, tab, m):
     """One RK4 step of the state and the fundamental matrix X (columns (x11, x21), (x12, x22))."""
     hh, h6 = 0.5 * h, h / 6.0
