@@ -8,7 +8,8 @@ asked), in the forcing phase tau = w t of ``steady_state.integrate_periods``: RK
 h = 2 pi / steps_per_period, step i at tau0 + i h, tangent vectors stepped by RK4 alongside
 the state (so they are the exact derivative of the RK4 map). Per step there is no
 division and no forcing cosine: the coefficients are divided by I w once, the stage
-phases' cos/sin come from a one-period table (``tangent_math``).
+phases' cos/sin come from a one-period table (arithmetic in ``tangent_math``, numba
+kernels in ``tangent_kernels``, drivers here).
 
 Covered: what ``compiled.supports`` covers (PendulumJoint, polynomial or cable law, gravity
 exact/taylor/off, Harmonic forcing, parameters arrays over cases), with its packing and its
@@ -36,6 +37,14 @@ import numpy as np
 from . import compiled
 from .forcing import Harmonic
 from .systems import PendulumJoint
+from .tangent_kernels import (
+    lyapunov_parallel,
+    lyapunov_serial,
+    monodromy_parallel,
+    monodromy_serial,
+    strobe_parallel,
+    strobe_serial,
+)
 from .tangent_math import (
     coefficients,
     forcing_table,
@@ -46,173 +55,8 @@ from .tangent_math import (
 from .torque import CableTorque
 
 numba = compiled.numba
-_jit = compiled._jit
-prange = compiled.prange
 STEPS_PER_CALL = compiled.STEPS_PER_CALL  # case-steps per kernel call: bounds the time between checks
 TWO_PI = 2.0 * math.pi
-
-
-# --------------------------------------------------------------------------- per-case kernels
-
-@_jit()
-def _strobe_case(law, grav, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j):
-    """nper periods of case j's state; points[j, k] after period k; lo/hi[j] folded from the start
-    of period ``extent_from`` on (relative to this call; negative: already folding)."""
-    th, om = y[j, 0], y[j, 1]
-    for k in range(nper):
-        if not (math.isfinite(th) and math.isfinite(om)):
-            th = om = math.nan
-            lo[j, 0] = lo[j, 1] = hi[j, 0] = hi[j, 1] = math.nan
-            points[j, k, 0] = points[j, k, 1] = math.nan
-            continue
-        track = k >= extent_from
-        if k == extent_from:
-            lo[j, 0], hi[j, 0] = min(lo[j, 0], th), max(hi[j, 0], th)
-            lo[j, 1], hi[j, 1] = min(lo[j, 1], om), max(hi[j, 1], om)
-        for i in range(spp):
-            th, om = step_state(law, grav, q, th, om, h, tab, 2 * i)
-            if track:
-                if th < lo[j, 0]:
-                    lo[j, 0] = th
-                if th > hi[j, 0]:
-                    hi[j, 0] = th
-                if om < lo[j, 1]:
-                    lo[j, 1] = om
-                if om > hi[j, 1]:
-                    hi[j, 1] = om
-        points[j, k, 0], points[j, k, 1] = th, om
-    if not (math.isfinite(th) and math.isfinite(om)):
-        lo[j, 0] = lo[j, 1] = hi[j, 0] = hi[j, 1] = math.nan
-    y[j, 0], y[j, 1] = th, om
-
-
-@_jit()
-def _lyapunov_case(law, grav, q, y, tv, tab, spp, h, nper, logs, j):
-    """nper periods of case j with one tangent vector, renormalised after each period; logs[j, k] = ln growth."""
-    th, om, v, u = y[j, 0], y[j, 1], tv[j, 0], tv[j, 1]
-    for k in range(nper):
-        if not (math.isfinite(th) and math.isfinite(om) and math.isfinite(v) and math.isfinite(u)):
-            th = om = v = u = math.nan
-            logs[j, k] = math.nan
-            continue
-        for i in range(spp):
-            th, om, v, u = step_tangent(law, grav, q, th, om, v, u, h, tab, 2 * i)
-        norm = math.sqrt(v * v + u * u)
-        logs[j, k] = math.log(norm)
-        inv = 1.0 / norm
-        v, u = v * inv, u * inv
-    y[j, 0], y[j, 1], tv[j, 0], tv[j, 1] = th, om, v, u
-
-
-@_jit()
-def _monodromy_case(law, grav, q, y, nper, tab, spp, h, mats, j):
-    """nper[j] periods of case j with its fundamental matrix from the identity; mats[j] = X."""
-    th, om = y[j, 0], y[j, 1]
-    x11, x21, x12, x22 = 1.0, 0.0, 0.0, 1.0
-    for _ in range(nper[j]):
-        if not (math.isfinite(th) and math.isfinite(om)):
-            break
-        for i in range(spp):
-            th, om, x11, x21, x12, x22 = step_matrix(law, grav, q, th, om, x11, x21, x12, x22, h, tab, 2 * i)
-    if not (math.isfinite(th) and math.isfinite(om)):
-        th = om = x11 = x21 = x12 = x22 = math.nan
-    y[j, 0], y[j, 1] = th, om
-    mats[j, 0, 0], mats[j, 0, 1], mats[j, 1, 0], mats[j, 1, 1] = x11, x12, x21, x22
-
-
-# One case with the law and gravity codes as constants: each (law, gravity) pair compiles its own
-# case kernel, in which the step functions lose the other branches and LLVM inlines them (with the
-# branches present a step is a function call and the kernel ran ~2x slower). Dispatching here, not
-# with numba.literally at the Python entry, keeps a call's overhead at microseconds (literally
-# re-types every call from Python: ~30 ms each, which shooting would pay per Newton iteration).
-
-@_jit()
-def _strobe_one(law, grav, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j):
-    if law == 0:
-        if grav == 0:
-            _strobe_case(0, 0, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-        elif grav == 1:
-            _strobe_case(0, 1, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-        else:
-            _strobe_case(0, 2, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-    elif grav == 0:
-        _strobe_case(1, 0, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-    elif grav == 1:
-        _strobe_case(1, 1, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-    else:
-        _strobe_case(1, 2, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-
-
-@_jit()
-def _lyapunov_one(law, grav, q, y, tv, tab, spp, h, nper, logs, j):
-    if law == 0:
-        if grav == 0:
-            _lyapunov_case(0, 0, q, y, tv, tab, spp, h, nper, logs, j)
-        elif grav == 1:
-            _lyapunov_case(0, 1, q, y, tv, tab, spp, h, nper, logs, j)
-        else:
-            _lyapunov_case(0, 2, q, y, tv, tab, spp, h, nper, logs, j)
-    elif grav == 0:
-        _lyapunov_case(1, 0, q, y, tv, tab, spp, h, nper, logs, j)
-    elif grav == 1:
-        _lyapunov_case(1, 1, q, y, tv, tab, spp, h, nper, logs, j)
-    else:
-        _lyapunov_case(1, 2, q, y, tv, tab, spp, h, nper, logs, j)
-
-
-@_jit()
-def _monodromy_one(law, grav, q, y, nper, tab, spp, h, mats, j):
-    if law == 0:
-        if grav == 0:
-            _monodromy_case(0, 0, q, y, nper, tab, spp, h, mats, j)
-        elif grav == 1:
-            _monodromy_case(0, 1, q, y, nper, tab, spp, h, mats, j)
-        else:
-            _monodromy_case(0, 2, q, y, nper, tab, spp, h, mats, j)
-    elif grav == 0:
-        _monodromy_case(1, 0, q, y, nper, tab, spp, h, mats, j)
-    elif grav == 1:
-        _monodromy_case(1, 1, q, y, nper, tab, spp, h, mats, j)
-    else:
-        _monodromy_case(1, 2, q, y, nper, tab, spp, h, mats, j)
-
-
-# Case loops, serial and parallel (worker processes use the serial ones and never compile the others).
-
-@_jit()
-def _strobe_serial(law, grav, q, y, tab, spp, h, nper, extent_from, points, lo, hi):
-    for j in range(q.shape[0]):
-        _strobe_one(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-
-
-@_jit(parallel=True)
-def _strobe_parallel(law, grav, q, y, tab, spp, h, nper, extent_from, points, lo, hi):
-    for j in prange(q.shape[0]):
-        _strobe_one(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-
-
-@_jit()
-def _lyapunov_serial(law, grav, q, y, tv, tab, spp, h, nper, logs):
-    for j in range(q.shape[0]):
-        _lyapunov_one(law, grav, q[j], y, tv, tab, spp, h, nper, logs, j)
-
-
-@_jit(parallel=True)
-def _lyapunov_parallel(law, grav, q, y, tv, tab, spp, h, nper, logs):
-    for j in prange(q.shape[0]):
-        _lyapunov_one(law, grav, q[j], y, tv, tab, spp, h, nper, logs, j)
-
-
-@_jit()
-def _monodromy_serial(law, grav, q, y, nper, tab, spp, h, mats):
-    for j in range(q.shape[0]):
-        _monodromy_one(law, grav, q[j], y, nper, tab, spp, h, mats, j)
-
-
-@_jit(parallel=True)
-def _monodromy_parallel(law, grav, q, y, nper, tab, spp, h, mats):
-    for j in prange(q.shape[0]):
-        _monodromy_one(law, grav, q[j], y, nper, tab, spp, h, mats, j)
 
 
 # --------------------------------------------------------------------------- batches
@@ -310,7 +154,7 @@ def stroboscopic(joint: PendulumJoint, y0: np.ndarray, periods: int, steps_per_p
     if numba is None:
         _numpy_strobe(b, periods, extent_from, points, lo, hi)
     else:
-        kernel = _strobe_parallel if _parallel(b, threads) else _strobe_serial
+        kernel = strobe_parallel if _parallel(b, threads) else strobe_serial
         for start, stop in _blocks(b, periods):
             chunk = np.empty((n, stop - start, 2))
             kernel(b.law, b.grav, b.q, b.y, b.tab, b.spp, b.h, stop - start, int(extent_from) - start, chunk, lo, hi)
@@ -366,7 +210,7 @@ def lyapunov(joint: PendulumJoint, y0: np.ndarray, periods: int, steps_per_perio
         logs = _numpy_lyapunov(b, tv, periods)
         records[:] = logs.reshape(n, -1, record_every).sum(axis=2)
     else:
-        kernel = _lyapunov_parallel if _parallel(b, threads) else _lyapunov_serial
+        kernel = lyapunov_parallel if _parallel(b, threads) else lyapunov_serial
         for start, stop in _blocks(b, periods, record_every):
             logs = np.empty((n, stop - start))
             kernel(b.law, b.grav, b.q, b.y, tv, b.tab, b.spp, b.h, stop - start, logs)
@@ -407,7 +251,7 @@ def monodromy(joint: PendulumJoint, y0: np.ndarray, periods: int | np.ndarray = 
     if numba is None:
         _numpy_monodromy(b, nper, mats)
     else:
-        kernel = _monodromy_parallel if _parallel(b, threads) else _monodromy_serial
+        kernel = monodromy_parallel if _parallel(b, threads) else monodromy_serial
         kernel(b.law, b.grav, b.q, b.y, nper, b.tab, b.spp, b.h, mats)
     return Monodromy(b.out(b.y), b.out(mats))
 
