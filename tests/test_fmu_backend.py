@@ -88,7 +88,7 @@ def _native_cases(study_path: Path) -> list[np.ndarray]:
 def test_fmu_backend_builds_the_default_fmus_into_the_cache_and_extracts_once(fmu_run):
     cache, _, _ = fmu_run
     built = sorted(p.name for p in cache.glob("*/*.fmu"))
-    assert built == ["CompliantJoint.fmu", "CompliantJointPy.fmu"]  # built on first use, into the cache
+    assert built == ["CompliantJoint.fmu", "CompliantJoint3.fmu", "CompliantJointPy.fmu"]  # built on first use, into the cache
     # five cases on two workers, one extraction: the workers share it, no case extracts its own
     extracted = list((cache / "extracted").iterdir())
     assert len(extracted) == 1 and (extracted[0] / "binaries" / "linux64" / "CompliantJoint.so").exists()

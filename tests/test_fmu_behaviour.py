@@ -98,9 +98,16 @@ BAD = [({"inertia": -1.0}, "inertia must be > 0"),
        ({"gravity_mode": -1}, "gravity_mode must be one of"),
        ({"torque_law": 1, "cable_lambda": 1.5}, "torque.lam must be in (0, 1)"),
        ({"internal_step": 0.0}, "internal_step must be > 0")]
+# The C FMUs name the FMU variable and its declared range (the model description's min/max).
+BAD_C = [({"inertia": -1.0}, "inertia must be > 0 kg.m2, got -1"),
+         ({"damping": float("nan")}, "damping must be a finite number, got nan"),
+         ({"torque_law": 7}, "torque_law must be one of 0 polynomial, 1 cable, got 7"),
+         ({"gravity_mode": -1}, "gravity_mode must be one of 0 off, 1 exact, 2 taylor, got -1"),
+         ({"torque_law": 1, "cable_lambda": 1.5}, "cable_lambda must be in (0, 1), got 1.5"),
+         ({"internal_step": 0.0}, "internal_step must be >= 1e-09 s, got 0")]
 
 
-@pytest.mark.parametrize("bad, reason", BAD)
+@pytest.mark.parametrize("bad, reason", BAD_C)
 def test_c_fmu_rejects_bad_parameters_with_fmi2error_and_a_reason(fmus, bad, reason):
     inst = load_fmu(fmus["c"]).instantiate("bad")
     with pytest.raises(FmuCallError) as info:

@@ -1,6 +1,7 @@
-"""Build the joint FMUs (``cjoint fmu build``): the C FMU and the pythonfmu FMU of one interface.
+"""Build the joint FMUs (``cjoint fmu build``): the C FMUs (FMI 2.0 and 3.0) and the pythonfmu FMU of one interface.
 
-``common`` holds what both builds share, ``c_fmu`` and ``python_fmu`` one build each.
+``common`` holds what the builds share, ``model_description`` and ``documentation`` write
+the generated files, ``c_fmu`` and ``python_fmu`` do one build each.
 """
 
 from __future__ import annotations
@@ -16,13 +17,17 @@ __all__ = ["FmuBuildError", "build_c_fmu", "build_fmus", "build_py_fmu", "c_mode
            "package_version", "py_model_description", "slave_module_name", "source_hash"]
 
 
-def build_fmus(out_dir: Path, c_compiler: str | None = None) -> dict[str, Path]:
-    """Build both FMUs into ``out_dir``; {"py": path, "c": path}. Without a C compiler only "py"."""
+def build_fmus(out_dir: Path, c_compiler: str | None = None, windows_compiler: str | None = None) -> dict[str, Path]:
+    """Build the FMUs into ``out_dir``: {"py": path, "c": FMI 2.0 C FMU, "c3": FMI 3.0 C FMU}.
+
+    Without a C compiler only "py"; without mingw-w64 the C FMUs have no win64 binary (said on stderr).
+    """
     out = {"py": build_py_fmu(out_dir)}
     cc = find_c_compiler(c_compiler)
     if cc is None:
-        print(f"no C compiler found ({c_compiler or 'cc, gcc, clang'}): CompliantJoint.fmu not built",
-              file=sys.stderr)
+        print(f"no C compiler found ({c_compiler or 'cc, gcc, clang'}): CompliantJoint.fmu and "
+              "CompliantJoint3.fmu not built", file=sys.stderr)
     else:
-        out["c"] = build_c_fmu(out_dir, cc)
+        out["c"] = build_c_fmu(out_dir, cc, windows_compiler=windows_compiler)
+        out["c3"] = build_c_fmu(out_dir, cc, fmi_version=3, windows_compiler=windows_compiler)
     return out

@@ -10,10 +10,13 @@ the interface. Its slave module and the copy of the model core it carries get a 
 unique to the package version and the source hash, because two pythonfmu FMUs with the
 same module name silently share the first one's code in one process.
 
-The C FMU carries its sources (listed in SourceFiles) and a linux64 binary compiled
-with the system C compiler against the FMI 2.0 headers shipped in the fmpy package,
-exporting only the fmi2 functions. Zip entries have fixed timestamps and order, so the
-same sources give byte-identical FMUs.
+The C FMUs (``CompliantJoint.fmu``, FMI 2.0, and ``CompliantJoint3.fmu``, FMI 3.0; both
+co-simulation and model exchange) carry their sources (one model and instance source, a
+thin wrapper per FMI version; listed in SourceFiles, or sources/buildDescription.xml for
+FMI 3.0), a linux64 binary compiled with the system C compiler and, when Debian's
+mingw-w64 is installed, a win64 DLL, both against the FMI headers shipped in the fmpy
+package and exporting only the fmi2/fmi3 functions. Zip entries have fixed timestamps and
+order (and the DLL no link timestamp), so the same sources give byte-identical FMUs.
 """
 
 from __future__ import annotations
@@ -28,12 +31,21 @@ from fmu_src.fmu import interface
 ROOT = Path(__file__).resolve().parents[2]
 FMU_SRC = ROOT / "fmu_src"
 C_DIR = FMU_SRC / "fmu" / "c"
-C_SOURCES = ("cj_model.c", "fmi2_cosim.c")
-C_HEADERS = ("cj_model.h",)
+C_COMMON_SOURCES = ("cj_model.c", "cj_instance.c")
+C_HEADERS = ("cj_model.h", "cj_instance.h")
+#: FMI version -> the wrapper source of that API
+C_WRAPPERS = {2: "fmi2_functions.c", 3: "fmi3_functions.c"}
+C_SOURCES = C_COMMON_SOURCES + tuple(C_WRAPPERS.values())
 PY_FILES = [FMU_SRC / "fmu" / name for name in ("__init__.py", "interface.py", "joint.py", "slave.py")]
 PY_MODEL_DIR = FMU_SRC / "model"
 CFLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-fvisibility=hidden", "-Wall", "-Wextra",
           "-Werror=implicit-function-declaration", "-Wl,-z,defs")
+#: the win64 cross-compiler of Debian's mingw-w64: static libgcc (no DLL beside ours), stripped, no PE
+#: timestamp and a fixed image base (the automatic one hashes the temporary output path): reproducible
+WINDOWS_CC = "x86_64-w64-mingw32-gcc"
+WINDOWS_CFLAGS = ("-std=c99", "-O2", "-shared", "-Wall", "-Wextra", "-Werror=implicit-function-declaration",
+                  "-static-libgcc", "-s", "-Wl,--no-insert-timestamp",
+                  "-Wl,--disable-auto-image-base")
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 
 
@@ -75,13 +87,24 @@ def slave_module_name() -> str:
     return f"compliant_joint_{package_version().replace('.', '_').replace('-', '_')}_{source_hash()[:10]}"
 
 
+def c_source_digest(fmi_version: int) -> str:
+    """SHA-256 over the interface and the C sources of one C FMU: its GUID / instantiationToken
+    derives from it, so the token changes whenever the physics (or the wrapper) changes."""
+    h = hashlib.sha256(interface.interface_hash().encode())
+    for name in C_COMMON_SOURCES + C_HEADERS + (C_WRAPPERS[fmi_version],):
+        h.update(name.encode())
+        h.update((C_DIR / name).read_bytes())
+    return h.hexdigest()
+
+
 def fmi_headers() -> Path:
-    """The FMI 2.0 headers that the fmpy package ships (fmpy/c-code)."""
+    """The standard FMI 2.0 and 3.0 headers that the fmpy package ships (fmpy/c-code)."""
     import fmpy
 
     path = Path(fmpy.__file__).parent / "c-code"
-    if not (path / "fmi2Functions.h").exists():
-        raise FmuBuildError(f"fmpy does not ship FMI 2.0 headers at {path}")
+    for name in ("fmi2Functions.h", "fmi3Functions.h"):
+        if not (path / name).exists():
+            raise FmuBuildError(f"fmpy does not ship the FMI header {name} at {path}")
     return path
 
 

@@ -13,6 +13,13 @@ Equation of the FMU (the pendulum on the joint, model.md section 3, Eqs. 1 and 2
     thb' = input_velocity + X w_b cos(w_b t)
 
 Inputs are held constant over a communication step (zero-order hold).
+
+Besides the columns of each row, the table carries what the model descriptions declare
+about a variable: its bounds (``BOUNDS``: min/max, and whether the FMU refuses the bound
+itself), the enumeration type of ``gravity_mode`` and ``torque_law`` and a display unit
+where users think in degrees or millimetres. The model-description writers live in
+``fmu_src.build.model_description`` (build time only; this module is vendored into the
+pythonfmu FMU and imports nothing of the build).
 """
 
 from __future__ import annotations
@@ -21,6 +28,7 @@ import hashlib
 import json
 import uuid
 import xml.etree.ElementTree as ET
+import math
 from dataclasses import asdict, dataclass
 from typing import Literal
 
@@ -46,8 +54,26 @@ UNITS: dict[str, dict[str, int]] = {
     "W": {"kg": 1, "m": 2, "s": -3},
 }
 
+#: Display units a user thinks in: unit -> (display unit, factor); display value = factor * value.
+DISPLAY_UNITS: dict[str, tuple[str, float]] = {
+    "rad": ("deg", 180.0 / math.pi),
+    "m": ("mm", 1000.0),
+    "kg.m2": ("kg.mm2", 1e6),
+}
+
 GRAVITY_MODE_CODES: dict[str, int] = {"off": 0, "exact": 1, "taylor": 2}
 TORQUE_LAW_CODES: dict[str, int] = {"polynomial": 0, "cable": 1}
+
+#: Enumeration types: name -> (description, items (name, code, description)).
+ENUMERATIONS: dict[str, tuple[str, tuple[tuple[str, int, str], ...]]] = {
+    "GravityMode": ("Gravity torque model G(theta)", (
+        ("off", GRAVITY_MODE_CODES["off"], "No gravity torque"),
+        ("exact", GRAVITY_MODE_CODES["exact"], "m g l sin(theta)"),
+        ("taylor", GRAVITY_MODE_CODES["taylor"], "m g l (theta - theta^3/6)"))),
+    "TorqueLaw": ("Joint torque law tau(delta)", (
+        ("polynomial", TORQUE_LAW_CODES["polynomial"], "a delta + y delta^3"),
+        ("cable", TORQUE_LAW_CODES["cable"], "Cable mechanism of Li and Bai (2019)"))),
+}
 
 
 @dataclass(frozen=True)
@@ -61,14 +87,58 @@ class Variable:
     unit: str | None
     start: float | int | None
     description: str
+    #: Bounds (None: unbounded); ``*_open``: the bound itself is refused (> rather than >=).
+    minimum: float | int | None = None
+    minimum_open: bool = False
+    maximum: float | int | None = None
+    maximum_open: bool = False
+    #: Enumeration type (a key of ENUMERATIONS) of an Integer variable; None for plain Integer.
+    enumeration: str | None = None
+    display_unit: str | None = None
 
     @property
     def variability(self) -> str:
         return "fixed" if self.causality == "parameter" else "continuous" if self.type == "Real" else "discrete"
 
+    def bound_text(self) -> str:
+        """The accepted range in words, as the FMUs' error messages give it: "> 0", "in (0, 1)"."""
+        lo, hi = self.minimum, self.maximum
+        if self.enumeration is not None:
+            return "one of " + ", ".join(f"{code} {item}" for item, code, _ in ENUMERATIONS[self.enumeration][1])
+        if lo is not None and hi is not None:
+            return f"in {'(' if self.minimum_open else '['}{lo:g}, {hi:g}{')' if self.maximum_open else ']'}"
+        if lo is not None:
+            return f"{'>' if self.minimum_open else '>='} {lo:g}"
+        if hi is not None:
+            return f"{'<' if self.maximum_open else '<='} {hi:g}"
+        return "finite"
+
+
+#: name -> (minimum, minimum refused, maximum, maximum refused) of the bounded parameters.
+#: internal_step >= 1e-9 s: a smaller step would make one communication step run for hours.
+BOUNDS: dict[str, tuple[float | None, bool, float | None, bool]] = {
+    "inertia": (0.0, True, None, False), "damping": (0.0, False, None, False),
+    "mass": (0.0, False, None, False), "length": (0.0, False, None, False), "g": (0.0, False, None, False),
+    "cable_N": (1, False, None, False), "cable_k": (0.0, True, None, False), "cable_F0": (0.0, False, None, False),
+    "cable_l3": (0.0, True, None, False), "cable_lambda": (0.0, True, 1.0, True),
+    "cable_lambda1": (0.0, True, None, False), "forcing_frequency": (0.0, False, None, False),
+    "base_frequency": (0.0, False, None, False), "internal_step": (1e-9, False, None, False),
+}
+_ENUMERATION_OF = {"gravity_mode": "GravityMode", "torque_law": "TorqueLaw"}
+
 
 def _build(rows: list[tuple]) -> tuple[Variable, ...]:
-    return tuple(Variable(i, *row) for i, row in enumerate(rows))
+    out = []
+    for i, (name, type_, causality, unit, start, description) in enumerate(rows):
+        lo, lo_open, hi, hi_open = BOUNDS.get(name, (None, False, None, False))
+        enum = _ENUMERATION_OF.get(name)
+        if enum is not None:
+            codes = [code for _, code, _ in ENUMERATIONS[enum][1]]
+            lo, hi = min(codes), max(codes)
+        display = DISPLAY_UNITS[unit][0] if unit in DISPLAY_UNITS else None
+        out.append(Variable(i, name, type_, causality, unit, start, description, lo, lo_open, hi, hi_open, enum,
+                            display))
+    return tuple(out)
 
 
 # Defaults: the thesis pendulum (Table 3.1), B of Ch. 5.1, tau1 of Table 4.2, exact gravity,
@@ -137,105 +207,36 @@ def interface_hash() -> str:
     return hashlib.sha256(blob).hexdigest()
 
 
-def guid(model_identifier: str) -> str:
-    """Deterministic GUID of a model description (reproducible builds)."""
-    return "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, f"compliant-joint/{model_identifier}/{interface_hash()}")) + "}"
+#: The continuous states (ME) and the variables that are their derivatives: der(theta) = omega,
+#: der(omega) = alpha; both are outputs already, so no extra variable is needed.
+STATES: tuple[str, ...] = ("theta", "omega")
+DERIVATIVE_OF: dict[str, str] = {"omega": "theta", "alpha": "omega"}
+#: What each output and each derivative depends on among the inputs and the states (the
+#: ModelStructure's dependencies; time, the independent variable, is never listed). theta and
+#: omega are the states themselves and depend on no input (as in the Reference FMUs).
+DEPENDENCIES: dict[str, tuple[str, ...]] = {
+    "theta": (), "omega": (),
+    "alpha": ("theta", "omega", "external_torque", "input_angle", "input_velocity"),
+    "joint_torque": ("theta", "omega", "input_angle", "input_velocity"),
+    "input_power": ("theta", "omega", "input_angle", "input_velocity"),
+}
 
 
-def _start_text(v: Variable) -> str:
-    return repr(float(v.start)) if v.type == "Real" else str(int(v.start))
+def guid(model_identifier: str, digest: str = "") -> str:
+    """Deterministic GUID of a model description (reproducible builds).
 
-
-def model_description(model_identifier: str, *, description: str, generation_tool: str, version: str,
-                      cosimulation: dict[str, str], source_files: list[str] | None = None) -> bytes:
-    """modelDescription.xml (FMI 2.0 co-simulation) for this interface.
-
-    ``cosimulation`` holds the capability flags of the CoSimulation element; start values
-    are written with repr() so that they round-trip to the same double.
+    ``digest`` is a hash of the sources that make the FMU's physics (the C builds pass
+    theirs), so the GUID / instantiationToken changes whenever the physics changes.
     """
-    root = ET.Element("fmiModelDescription", {
-        "fmiVersion": "2.0", "modelName": model_identifier, "guid": guid(model_identifier),
-        "description": description, "version": version, "generationTool": generation_tool,
-        "variableNamingConvention": "flat", "numberOfEventIndicators": "0",
-    })
-    cs = ET.SubElement(root, "CoSimulation", {"modelIdentifier": model_identifier, **cosimulation})
-    if source_files:
-        files = ET.SubElement(cs, "SourceFiles")
-        for name in source_files:
-            ET.SubElement(files, "File", {"name": name})
-    units = ET.SubElement(root, "UnitDefinitions")
-    for name in sorted({v.unit for v in VARIABLES if v.unit}):
-        unit = ET.SubElement(units, "Unit", {"name": name})
-        ET.SubElement(unit, "BaseUnit", {k: str(e) for k, e in UNITS[name].items()})
-    cats = ET.SubElement(root, "LogCategories")
-    for cat, text in (("logStatusError", "Errors: invalid parameters, failed steps"),
-                      ("logStatusWarning", "Warnings"), ("logAll", "All messages")):
-        ET.SubElement(cats, "Category", {"name": cat, "description": text})
-    ET.SubElement(root, "DefaultExperiment", {"startTime": "0", "stopTime": "2", "stepSize": "0.001"})
-    mv = ET.SubElement(root, "ModelVariables")
-    for v in VARIABLES:
-        attrs = {"name": v.name, "valueReference": str(v.vr), "description": v.description,
-                 "causality": v.causality, "variability": v.variability}
-        if v.causality == "parameter":
-            attrs["initial"] = "exact"
-        sv = ET.SubElement(mv, "ScalarVariable", attrs)
-        type_attrs = {}
-        if v.unit:
-            type_attrs["unit"] = v.unit
-        if v.start is not None:
-            type_attrs["start"] = _start_text(v)
-        ET.SubElement(sv, v.type, type_attrs)
-    ms = ET.SubElement(root, "ModelStructure")
-    index = {v.name: str(v.vr + 1) for v in VARIABLES}  # ModelStructure indices are 1-based
-    outs, init = ET.SubElement(ms, "Outputs"), ET.SubElement(ms, "InitialUnknowns")
-    for v in OUTPUTS:
-        deps = " ".join(index[n] for n in FEEDTHROUGH[v.name])
-        ET.SubElement(outs, "Unknown", {"index": index[v.name], "dependencies": deps})
-        ET.SubElement(init, "Unknown", {"index": index[v.name]})
-    ET.indent(root)
-    return ET.tostring(root, encoding="UTF-8", xml_declaration=True) + b"\n"
+    key = f"compliant-joint/{model_identifier}/{interface_hash()}" + (f"/{digest}" if digest else "")
+    return "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, key)) + "}"
 
 
-def c_header(model_identifier: str) -> str:
-    """cj_interface.h: value references, types, causalities and start values for the C FMU."""
-    n = len(VARIABLES)
-    enum = ",\n".join(f"    CJ_VR_{v.name.upper()} = {v.vr}" for v in VARIABLES)
+def model_description(model_identifier: str, **kwargs) -> bytes:
+    """FMI 2.0 modelDescription.xml of this interface (``fmu_src.build.model_description.fmi2``).
 
-    def table(values: list[str]) -> str:
-        return "{\n    " + ",\n    ".join(values) + "\n}"
+    Imported lazily: this module travels inside the pythonfmu FMU, the build does not.
+    """
+    from fmu_src.build.model_description import fmi2
 
-    real_start = [repr(float(v.start)) if v.type == "Real" and v.start is not None else "0.0" for v in VARIABLES]
-    int_start = [str(int(v.start)) if v.type == "Integer" else "0" for v in VARIABLES]
-    kinds = [f"CJ_{v.type.upper()}" for v in VARIABLES]
-    causes = [f"CJ_{v.causality.upper()}" for v in VARIABLES]
-    names = [f'"{v.name}"' for v in VARIABLES]
-    return f"""/* Generated by fmu_src/fmu/interface.py from the interface table: do not edit. */
-#ifndef CJ_INTERFACE_H
-#define CJ_INTERFACE_H
-
-#define CJ_MODEL_IDENTIFIER "{model_identifier}"
-#define CJ_GUID "{guid(model_identifier)}"
-#define CJ_INTERFACE_HASH "{interface_hash()}"
-#define CJ_N_VARS {n}
-
-enum cj_vr {{
-{enum}
-}};
-
-enum cj_type {{ CJ_REAL, CJ_INTEGER }};
-enum cj_causality {{ CJ_PARAMETER, CJ_INPUT, CJ_OUTPUT }};
-
-static const int cj_var_type[CJ_N_VARS] = {table(kinds)};
-static const int cj_var_causality[CJ_N_VARS] = {table(causes)};
-static const double cj_real_start[CJ_N_VARS] = {table(real_start)};
-static const int cj_integer_start[CJ_N_VARS] = {table(int_start)};
-static const char *const cj_var_name[CJ_N_VARS] = {table(names)};
-
-#define CJ_GRAVITY_OFF {GRAVITY_MODE_CODES["off"]}
-#define CJ_GRAVITY_EXACT {GRAVITY_MODE_CODES["exact"]}
-#define CJ_GRAVITY_TAYLOR {GRAVITY_MODE_CODES["taylor"]}
-#define CJ_LAW_POLYNOMIAL {TORQUE_LAW_CODES["polynomial"]}
-#define CJ_LAW_CABLE {TORQUE_LAW_CODES["cable"]}
-
-#endif
-"""
+    return fmi2(model_identifier, **kwargs)

@@ -2,40 +2,45 @@
 #include "cj_model.h"
 #include "cj_interface.h"
 
-#include <complex.h>
 #include <math.h>
 #include <stdio.h>
 
 #define CJ_PI 3.14159265358979323846
 
-/* Cable length l(theta) of model.md 2.2 (fmu_src/model/torque.py CableGeometry.length),
- * instantiated for real and for complex theta (the complex step gives J1 = dl/dtheta). */
-#define CJ_DEFINE_CABLE_LENGTH(NAME, T, SIN, COS, SQRT, ACOS)                              \
-    static T NAME(const cj_params *p, T th) {                                              \
-        const double l1 = p->l1, l3 = p->l3, a = p->pulley_offset;                         \
-        T s = SIN(th);                                                                     \
-        T l2sq = l1 * l1 + l3 * l3 - 2.0 * l1 * l3 * COS(th);                              \
-        T db = SQRT(l2sq - a * l1 * s);                                                    \
-        T eg = SQRT(l2sq + a * l1 * s);                                                    \
-        T l_minus = SQRT(4.0 * l2sq - 4.0 * a * l1 * s + a * a);                           \
-        T l_plus = SQRT(4.0 * l2sq + 4.0 * a * l1 * s + a * a);                            \
-        T beta = ACOS((a - 2.0 * l1 * s) / l_minus) - ACOS(a / l_minus) + CJ_PI / 2;       \
-        T gamma = ACOS((a + 2.0 * l1 * s) / l_plus) - ACOS(a / l_plus) + CJ_PI / 2;        \
-        return a * (beta + gamma) / 2.0 + db + eg;                                         \
-    }
-
-CJ_DEFINE_CABLE_LENGTH(cable_length, double, sin, cos, sqrt, acos)
-CJ_DEFINE_CABLE_LENGTH(cable_length_complex, double complex, csin, ccos, csqrt, cacos)
-
-static double cable_jacobian(const cj_params *p, double th) {
-    const double h = 1e-30; /* complex step: exact to rounding, no step-size trade-off */
-    return cimag(cable_length_complex(p, th + h * I)) / h;
+/* Cable length l(theta) of model.md 2.2 (fmu_src/model/torque.py CableGeometry.length) and its
+ * slope J1 = dl/dtheta, by forward-mode differentiation written out (each quantity q with its
+ * derivative dq): exact to rounding like a complex step, in plain C89 arithmetic (no complex
+ * numbers, which MSVC and strict compilers lack). The value part keeps the operation order of
+ * the Python code, so the two FMUs agree to rounding. */
+static double cable_length_slope(const cj_params *p, double th, double *slope) {
+    const double l1 = p->l1, l3 = p->l3, a = p->pulley_offset;
+    double s = sin(th), c = cos(th);
+    double l2sq = l1 * l1 + l3 * l3 - 2.0 * l1 * l3 * c, dl2sq = 2.0 * l1 * l3 * s;
+    double db = sqrt(l2sq - a * l1 * s), ddb = (dl2sq - a * l1 * c) / (2.0 * db);
+    double eg = sqrt(l2sq + a * l1 * s), deg = (dl2sq + a * l1 * c) / (2.0 * eg);
+    double l_minus = sqrt(4.0 * l2sq - 4.0 * a * l1 * s + a * a);
+    double dl_minus = (4.0 * dl2sq - 4.0 * a * l1 * c) / (2.0 * l_minus);
+    double l_plus = sqrt(4.0 * l2sq + 4.0 * a * l1 * s + a * a);
+    double dl_plus = (4.0 * dl2sq + 4.0 * a * l1 * c) / (2.0 * l_plus);
+    double u1 = (a - 2.0 * l1 * s) / l_minus, du1 = (-2.0 * l1 * c - u1 * dl_minus) / l_minus;
+    double u2 = a / l_minus, du2 = -u2 * dl_minus / l_minus;
+    double v1 = (a + 2.0 * l1 * s) / l_plus, dv1 = (2.0 * l1 * c - v1 * dl_plus) / l_plus;
+    double v2 = a / l_plus, dv2 = -v2 * dl_plus / l_plus;
+    double beta = acos(u1) - acos(u2) + CJ_PI / 2;
+    double gamma = acos(v1) - acos(v2) + CJ_PI / 2;
+    /* d acos(u) = -du / sqrt(1 - u^2) */
+    double dbeta = -du1 / sqrt(1.0 - u1 * u1) + du2 / sqrt(1.0 - u2 * u2);
+    double dgamma = -dv1 / sqrt(1.0 - v1 * v1) + dv2 / sqrt(1.0 - v2 * v2);
+    if (slope != NULL) *slope = a * (dbeta + dgamma) / 2.0 + ddb + deg;
+    return a * (beta + gamma) / 2.0 + db + eg;
 }
+
+static double cable_length(const cj_params *p, double th) { return cable_length_slope(p, th, NULL); }
 
 double cj_joint_torque_law(const cj_params *p, double d) {
     if (p->torque_law == CJ_LAW_CABLE) {
-        double j1 = cable_jacobian(p, d);
-        double dl = cable_length(p, d) - p->length_at_zero;
+        double j1;
+        double dl = cable_length_slope(p, d, &j1) - p->length_at_zero;
         return (p->cable_N * p->cable_N * p->cable_k * dl + p->cable_N * p->cable_F0) * j1;
     }
     return p->poly_a * d + p->poly_y * (d * d * d);
@@ -76,13 +81,18 @@ static void rk4_step(const cj_params *p, const cj_inputs *u, double t, double y[
     for (i = 0; i < 2; i++) y[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
 }
 
+double cj_rk4_step_count(const cj_params *p, double span) {
+    double n = ceil(span / p->internal_step - 1e-12);
+    return n < 1 ? 1 : n;
+}
+
 void cj_advance(const cj_params *p, const cj_inputs *u, double t0, double y[2], double t1) {
     double span = t1 - t0;
     if (span <= 0) return;
-    double n = ceil(span / p->internal_step - 1e-12);
-    if (n < 1) n = 1;
+    double n = cj_rk4_step_count(p, span);
     double h = span / n;
-    for (double i = 0; i < n; i += 1.0) rk4_step(p, u, t0 + i * h, y, h);
+    double i;
+    for (i = 0; i < n; i += 1.0) rk4_step(p, u, t0 + i * h, y, h);
 }
 
 void cj_compute_outputs(const cj_params *p, const cj_inputs *u, double t, const double y[2], cj_outputs *out) {
@@ -96,47 +106,32 @@ void cj_compute_outputs(const cj_params *p, const cj_inputs *u, double t, const 
     out->input_power = out->joint_torque * omb;
 }
 
-/* The checks of the model core's constructors (and of joint.py), with the same wording. */
-#define CJ_REQUIRE(cond, name, expected, value)                                            \
-    do {                                                                                   \
-        if (!(cond)) {                                                                     \
-            snprintf(msg, msg_size, "%s must be %s, got %.17g", name, expected, (double)(value)); \
-            return 0;                                                                      \
-        }                                                                                  \
-    } while (0)
+/* Every parameter against the bounds of the interface table (the model description's min/max,
+ * cj_interface.h), finite; a refusal names the FMU variable, its accepted range and unit. */
+static int check_parameters(const double *r, const int *iv, char *msg, size_t msg_size) {
+    int vr;
+    for (vr = 0; vr < CJ_N_VARS; vr++) {
+        double v, lo = cj_bound_min[vr], hi = cj_bound_max[vr];
+        int open = cj_bound_open[vr];
+        const char *unit = cj_var_unit[vr];
+        if (cj_var_causality[vr] != CJ_PARAMETER) continue;
+        v = cj_var_type[vr] == CJ_REAL ? r[vr] : (double)iv[vr];
+        if (!isfinite(v)) {
+            snprintf(msg, msg_size, "%s must be a finite number, got %.17g", cj_var_name[vr], v);
+            return 0;
+        }
+        if (v < lo || v > hi || ((open & 1) && v == lo) || ((open & 2) && v == hi)) {
+            snprintf(msg, msg_size, "%s must be %s%s%s, got %.17g", cj_var_name[vr], cj_bound_text[vr],
+                     unit[0] ? " " : "", unit, v);
+            return 0;
+        }
+    }
+    return 1;
+}
 
 int cj_params_from_values(cj_params *p, const double *r, const int *iv, char *msg, size_t msg_size) {
-    CJ_REQUIRE(r[CJ_VR_INERTIA] > 0, "inertia", "> 0 kg.m2", r[CJ_VR_INERTIA]);
-    CJ_REQUIRE(r[CJ_VR_DAMPING] >= 0, "damping", ">= 0 N.m.s/rad", r[CJ_VR_DAMPING]);
-    CJ_REQUIRE(r[CJ_VR_INTERNAL_STEP] > 0 && isfinite(r[CJ_VR_INTERNAL_STEP]), "internal_step", "> 0 s",
-               r[CJ_VR_INTERNAL_STEP]);
-    CJ_REQUIRE(isfinite(r[CJ_VR_INITIAL_ANGLE]), "initial_angle", "finite", r[CJ_VR_INITIAL_ANGLE]);
-    CJ_REQUIRE(isfinite(r[CJ_VR_INITIAL_VELOCITY]), "initial_velocity", "finite", r[CJ_VR_INITIAL_VELOCITY]);
-    CJ_REQUIRE(isfinite(r[CJ_VR_FORCING_PHASE]), "forcing_phase", "finite", r[CJ_VR_FORCING_PHASE]);
     int mode = iv[CJ_VR_GRAVITY_MODE], law = iv[CJ_VR_TORQUE_LAW];
-    CJ_REQUIRE(mode == CJ_GRAVITY_OFF || mode == CJ_GRAVITY_EXACT || mode == CJ_GRAVITY_TAYLOR, "gravity_mode",
-               "one of 0 off, 1 exact, 2 taylor", mode);
-    CJ_REQUIRE(law == CJ_LAW_POLYNOMIAL || law == CJ_LAW_CABLE, "torque_law", "one of 0 polynomial, 1 cable", law);
-    if (law == CJ_LAW_CABLE) {
-        CJ_REQUIRE(iv[CJ_VR_CABLE_N] >= 1, "torque.N", "an integer >= 1", iv[CJ_VR_CABLE_N]);
-        CJ_REQUIRE(r[CJ_VR_CABLE_K] > 0, "torque.k", "> 0 N/m", r[CJ_VR_CABLE_K]);
-        CJ_REQUIRE(r[CJ_VR_CABLE_F0] >= 0, "torque.F0", ">= 0 N", r[CJ_VR_CABLE_F0]);
-        CJ_REQUIRE(r[CJ_VR_CABLE_L3] > 0, "torque.l3", "> 0 m", r[CJ_VR_CABLE_L3]);
-        CJ_REQUIRE(r[CJ_VR_CABLE_LAMBDA] > 0 && r[CJ_VR_CABLE_LAMBDA] < 1, "torque.lam", "in (0, 1)",
-                   r[CJ_VR_CABLE_LAMBDA]);
-        CJ_REQUIRE(r[CJ_VR_CABLE_LAMBDA1] > 0, "torque.lam1", "> 0", r[CJ_VR_CABLE_LAMBDA1]);
-    } else {
-        CJ_REQUIRE(isfinite(r[CJ_VR_POLY_A]), "torque.a", "a finite number", r[CJ_VR_POLY_A]);
-        CJ_REQUIRE(isfinite(r[CJ_VR_POLY_Y]), "torque.y", "a finite number", r[CJ_VR_POLY_Y]);
-    }
-    CJ_REQUIRE(r[CJ_VR_MASS] >= 0, "gravity.mass", ">= 0 kg", r[CJ_VR_MASS]);
-    CJ_REQUIRE(r[CJ_VR_LENGTH] >= 0, "gravity.length", ">= 0 m", r[CJ_VR_LENGTH]);
-    CJ_REQUIRE(r[CJ_VR_G] >= 0, "gravity.g", ">= 0 m/s^2", r[CJ_VR_G]);
-    CJ_REQUIRE(isfinite(r[CJ_VR_FORCING_AMPLITUDE]), "forcing.amplitude", "finite", r[CJ_VR_FORCING_AMPLITUDE]);
-    CJ_REQUIRE(r[CJ_VR_FORCING_FREQUENCY] >= 0, "forcing.frequency", ">= 0 rad/s", r[CJ_VR_FORCING_FREQUENCY]);
-    CJ_REQUIRE(isfinite(r[CJ_VR_BASE_AMPLITUDE]), "base.amplitude", "finite", r[CJ_VR_BASE_AMPLITUDE]);
-    CJ_REQUIRE(r[CJ_VR_BASE_FREQUENCY] >= 0, "base.frequency", ">= 0 rad/s", r[CJ_VR_BASE_FREQUENCY]);
-
+    if (!check_parameters(r, iv, msg, msg_size)) return 0;
     p->inertia = r[CJ_VR_INERTIA];
     p->damping = r[CJ_VR_DAMPING];
     p->gravity_mode = mode;

@@ -34,11 +34,13 @@ typedef struct {
 } cj_outputs;
 
 /* Fill p from the parameter values indexed by value reference; on a bad parameter
- * return 0 and write the reason to msg. */
+ * return 0 and write the reason, naming the FMU variable, to msg. */
 int cj_params_from_values(cj_params *p, const double *real, const int *integer, char *msg, size_t msg_size);
 
 double cj_joint_torque_law(const cj_params *p, double delta);
 void cj_rhs(const cj_params *p, const cj_inputs *u, double t, const double y[2], double dy[2]);
+/* Number of equal RK4 steps no longer than p->internal_step that cover span (>= 1). */
+double cj_rk4_step_count(const cj_params *p, double span);
 /* Advance y from t0 to t1 in equal RK4 steps no longer than p->internal_step (rk4_advance). */
 void cj_advance(const cj_params *p, const cj_inputs *u, double t0, double y[2], double t1);
 void cj_compute_outputs(const cj_params *p, const cj_inputs *u, double t, const double y[2], cj_outputs *out);
