@@ -65,14 +65,16 @@ def test_c_fmu_carries_its_sources_and_lists_them(fmus):
 
 
 @pytest.mark.skipif(shutil.which("nm") is None, reason="nm (binutils) not installed")
-def test_c_binary_exports_only_fmi2_functions(fmus, tmp_path):
-    with zipfile.ZipFile(fmus["c"]) as zf:
-        zf.extract("binaries/linux64/CompliantJoint.so", tmp_path)
-    out = subprocess.run(["nm", "-D", "--defined-only", str(tmp_path / "binaries/linux64/CompliantJoint.so")],
+@pytest.mark.parametrize("kind, binary, prefix", [("c", "binaries/linux64/CompliantJoint.so", "fmi2"),
+                                                  ("c3", "binaries/x86_64-linux/CompliantJoint3.so", "fmi3")])
+def test_c_binary_exports_only_fmi_functions(fmus, tmp_path, kind, binary, prefix):
+    with zipfile.ZipFile(fmus[kind]) as zf:
+        zf.extract(binary, tmp_path)
+    out = subprocess.run(["nm", "-D", "--defined-only", str(tmp_path / binary)],
                          capture_output=True, text=True, check=True).stdout
     symbols = [line.split()[-1] for line in out.splitlines() if line.strip()]
-    assert "fmi2DoStep" in symbols and "fmi2Instantiate" in symbols
-    assert [s for s in symbols if not s.startswith("fmi2")] == []
+    assert f"{prefix}DoStep" in symbols and f"{prefix}GetVersion" in symbols
+    assert [s for s in symbols if not s.startswith(prefix)] == []
 
 
 def test_pythonfmu_slave_module_is_unique_per_version_and_source(fmus):
@@ -91,7 +93,7 @@ def test_build_is_reproducible(fmus, tmp_path):
     from fmu_src.build import build_fmus
 
     again = build_fmus(tmp_path)
-    for kind in ("c", "py"):
+    for kind in ("c", "c3", "py"):
         assert again[kind].read_bytes() == fmus[kind].read_bytes()
 
 
