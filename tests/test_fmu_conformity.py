@@ -192,6 +192,11 @@ def test_log_categories_are_honoured(fmus, tmp_path, kind, version):
         quiet.step(1.0, H)
     assert info.value.status == ERROR and len(quiet.messages) == n
     _refused(lambda: inst.slave.setDebugLogging(True, ["logNoSuchCategory"]), inst, "unknown log category")
+    inst.slave.setDebugLogging(False, ["logAll"])  # everything off
+    n = len(inst.messages)
+    with pytest.raises(FMICallException):
+        inst.step(1.0, H)
+    assert len(inst.messages) == n
     inst.free()
     quiet.free()
 

@@ -20,7 +20,8 @@ COPYRIGHT = "Copyright (c) the compliant-joint developers, MIT licence"
 TIME_VR = len(VARIABLES)
 LOG_CATEGORIES = (("logStatusError", "Errors: invalid parameters, refused calls, failed steps (on by default)"),
                   ("logStatusWarning", "Warnings (on by default)"),
-                  ("logInfo", "Information: the parameter set taken at initialisation (on with loggingOn)"))
+                  ("logInfo", "Information: the parameter set taken at initialisation (on with loggingOn)"),
+                  ("logAll", "All of the above (pythonfmu files its other messages here)"))
 
 
 def _num(value: float | int, kind: str) -> str:

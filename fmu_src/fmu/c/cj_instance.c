@@ -98,14 +98,15 @@ cj_status cj_set_debug_logging(cj_instance *c, int on, size_t n, const char *con
     for (i = 0; i < n; i++) { /* check all first: an unknown category changes nothing */
         const char *cat = categories ? categories[i] : NULL;
         if (cat == NULL || (strcmp(cat, "logStatusError") != 0 && strcmp(cat, "logStatusWarning") != 0
-                            && strcmp(cat, "logInfo") != 0))
-            return CJ_FAIL(c, "unknown log category \"%s\": this FMU has logStatusError, logStatusWarning and logInfo",
-                           cat ? cat : "(null)");
+                            && strcmp(cat, "logInfo") != 0 && strcmp(cat, "logAll") != 0))
+            return CJ_FAIL(c, "unknown log category \"%s\": this FMU has logStatusError, logStatusWarning, logInfo "
+                              "and logAll", cat ? cat : "(null)");
     }
     for (i = 0; i < n; i++) {
         if (strcmp(categories[i], "logStatusError") == 0) c->log_error = on;
         else if (strcmp(categories[i], "logStatusWarning") == 0) c->log_warning = on;
-        else c->log_info = on;
+        else if (strcmp(categories[i], "logInfo") == 0) c->log_info = on;
+        else c->log_error = c->log_warning = c->log_info = on;
     }
     return CJ_OK;
 }

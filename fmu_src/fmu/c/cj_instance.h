@@ -4,7 +4,7 @@
  *
  * Statuses have the numbers FMI 2.0 and 3.0 share (OK 0 ... Fatal 4). Messages go through
  * the wrapper's emit function, filtered by the log categories (logStatusError,
- * logStatusWarning, logInfo).
+ * logStatusWarning, logInfo; logAll switches all three).
  */
 #ifndef CJ_INSTANCE_H
 #define CJ_INSTANCE_H
