@@ -114,5 +114,5 @@ def test_cli_registers_fmu_build(tmp_path):
     fmu_command.register(parser.add_subparsers(dest="command"))
     args = parser.parse_args(["fmu", "build", "--out", str(tmp_path)])
     assert args.handler(args) == 0
-    assert (tmp_path / "CompliantJointPy.fmu").exists()
+    assert (tmp_path / "CompliantJointPy.fmu").exists() and (tmp_path / "CompliantJoint3.fmu").exists()
     assert parser.parse_args(["fmu", "build"]).out.as_posix() == "results/fmu"
