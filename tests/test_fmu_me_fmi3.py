@@ -132,7 +132,7 @@ def test_fmu_manipulation_toolbox_check_catches_a_broken_description(fmus, tmp_p
     assert proc.returncode != 0 and "error" in (proc.stdout + proc.stderr).lower()
 
 
-@pytest.mark.parametrize("kind", ["c", "c3"])
+@pytest.mark.parametrize("kind", ["c", "c3", "py"])
 def test_documentation_carries_the_interface_and_a_reference_result_the_fmu_reproduces(fmus, kind):
     from fmu_src.build.documentation import reference_result
 

@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 
 from .c_fmu import build_c_fmu, c_model_description
+from .documentation import ensure_documentation
 from .common import FmuBuildError, find_c_compiler, package_version, slave_module_name, source_hash
 from .python_fmu import build_py_fmu, py_model_description
 
@@ -23,6 +24,7 @@ def build_fmus(out_dir: Path, c_compiler: str | None = None, windows_compiler: s
     Without a C compiler only "py"; without mingw-w64 the C FMUs have no win64 binary (said on stderr).
     """
     out = {"py": build_py_fmu(out_dir)}
+    ensure_documentation(out["py"])
     cc = find_c_compiler(c_compiler)
     if cc is None:
         print(f"no C compiler found ({c_compiler or 'cc, gcc, clang'}): CompliantJoint.fmu and "

@@ -1,8 +1,9 @@
 """Shared pieces of the FMU builds (paths, version, source hash, reproducible zips).
 
-The builds in this package make the joint FMUs: ``CompliantJointPy.fmu`` (pythonfmu) and ``CompliantJoint.fmu`` (C).
+The builds in this package make the joint FMUs: ``CompliantJointPy.fmu`` (pythonfmu),
+``CompliantJoint.fmu`` and ``CompliantJoint3.fmu`` (C).
 
-Both model descriptions come from ``fmu_src.fmu.interface``. The pythonfmu FMU is
+All model descriptions come from ``fmu_src.fmu.interface`` (written by ``model_description``). The pythonfmu FMU is
 built with pythonfmu's own builder and then repacked: its model description (which in
 pythonfmu 0.7 lacks units, ModelStructure/InitialUnknowns and output dependencies) is
 replaced by the generated one after checking that pythonfmu's registrations agree with

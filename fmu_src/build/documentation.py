@@ -96,3 +96,19 @@ agrees to about 1e-8 rad.</p>
 </body></html>
 """
     return page.encode()
+
+
+def ensure_documentation(fmu_path) -> None:
+    """Add documentation/index.html to a built FMU that has none (the pythonfmu FMU), reproducibly."""
+    import zipfile
+    from pathlib import Path
+
+    from .common import write_zip
+
+    with zipfile.ZipFile(fmu_path) as zf:
+        entries = {n: zf.read(n) for n in zf.namelist() if not n.endswith("/")}
+    if "documentation/index.html" in entries:
+        return
+    entries["documentation/index.html"] = documentation_html(entries["modelDescription.xml"],
+                                                             sorted([*entries, "documentation/index.html"]))
+    write_zip(Path(fmu_path), entries)
