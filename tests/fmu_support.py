@@ -32,7 +32,7 @@ CASES = {
 
 
 def built_fmus(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
-    """{"py": ..., "c": ...}, built on first call into a session temporary folder.
+    """{"py": ..., "c": FMI 2.0 C FMU, "c3": FMI 3.0 C FMU}, built on first call into a session temporary folder.
 
     The FMU cache (extractions, default FMUs of the backend) goes to a session folder
     too, unless CJOINT_FMU_CACHE is set: tests write nothing into the home folder.

@@ -254,3 +254,31 @@ def test_defaults_validate(fmus, tmp_path):
         inst.initialize()
         assert inst.theta() == defaults()["initial_angle"] == BY_NAME["initial_angle"].start
         inst.free()
+
+
+def test_fmi3_state_rollback_serialisation_and_reset_replay_bit_exactly(fmus, tmp_path):
+    """The FMI 3.0 wrapper's FMU state functions (the FMI 2.0 ones: tests/test_fmu_behaviour.py)."""
+    inst = Instance(fmus["c3"], 3, tmp_path)
+    inst.initialize(torque_law=1, forcing_amplitude=0.02, forcing_frequency=30.0)
+    for k in range(20):
+        inst.step(k * H, H)
+    state = inst.slave.getFMUState()
+    blob = inst.slave.serializeFMUState(state)
+
+    def steps():
+        out = []
+        for k in range(20, 40):
+            inst.step(k * H, H)
+            out.append(inst.theta())
+        return out
+
+    first = steps()
+    inst.slave.setFMUState(state)
+    assert steps() == first
+    inst.slave.setFMUState(inst.slave.deserializeFMUState(blob))
+    assert steps() == first and first[0] != first[-1]
+    inst.slave.freeFMUState(state)
+    inst.slave.reset()  # start values back: the default case from t = 0
+    inst.initialize()
+    assert inst.theta() == defaults()["initial_angle"]
+    inst.free()
