@@ -282,3 +282,26 @@ def test_fmi3_state_rollback_serialisation_and_reset_replay_bit_exactly(fmus, tm
     inst.initialize()
     assert inst.theta() == defaults()["initial_angle"]
     inst.free()
+
+
+@pytest.mark.parametrize("kind, version", VERSIONS)
+def test_null_arrays_are_refused_not_dereferenced(fmus, tmp_path, kind, version):
+    inst = Instance(fmus[kind], version, tmp_path)
+    inst.initialize()
+    if version == 2:
+        call = lambda: inst.slave.fmi2GetReal(inst.slave.component, None, 1, None)  # noqa: E731
+        raw = inst.slave.dll.fmi2GetContinuousStates  # a co-simulation slave of FMPy has no ME wrapper
+
+        def states():
+            import ctypes
+
+            status = raw(ctypes.c_void_p(inst.slave.component), None, ctypes.c_size_t(2))
+            if status != 0:
+                raise FMICallException("fmi2GetContinuousStates", status)
+    else:
+        call = lambda: inst.slave.fmi3GetFloat64(inst.slave.component, None, 1, None, 1)  # noqa: E731
+        states = lambda: inst.slave.fmi3GetContinuousStates(inst.slave.component, None, 2)  # noqa: E731
+    _refused(call, inst, "null value-reference or value array")
+    _refused(states, inst, "null array for the continuous states")
+    inst.step(0.0, H)  # still alive
+    inst.free()

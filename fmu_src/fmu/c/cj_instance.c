@@ -311,13 +311,14 @@ cj_status cj_set_time(cj_instance *c, double t) {
     return CJ_OK;
 }
 
-static cj_status check_n_states(cj_instance *c, size_t n) {
+static cj_status check_n_states(cj_instance *c, size_t n, const double *array) {
     if (n != CJ_N_STATES) return CJ_FAIL(c, "this FMU has %d continuous states, not %u", CJ_N_STATES, (unsigned)n);
+    if (array == NULL) return CJ_FAIL(c, "null array for the continuous states");
     return CJ_OK;
 }
 
 cj_status cj_set_states(cj_instance *c, const double *x, size_t n) {
-    if (cj_me_check(c, "setContinuousStates") != CJ_OK || check_n_states(c, n) != CJ_OK) return CJ_ERROR;
+    if (cj_me_check(c, "setContinuousStates") != CJ_OK || check_n_states(c, n, x) != CJ_OK) return CJ_ERROR;
     c->core.y[0] = x[0];
     c->core.y[1] = x[1];
     return CJ_OK;
@@ -325,7 +326,7 @@ cj_status cj_set_states(cj_instance *c, const double *x, size_t n) {
 
 cj_status cj_get_states(cj_instance *c, double *x, size_t n) {
     cj_params p;
-    if (check_n_states(c, n) != CJ_OK) return CJ_ERROR;
+    if (check_n_states(c, n, x) != CJ_OK) return CJ_ERROR;
     if (!active_model(c, &p, x)) x[0] = x[1] = NAN;
     return CJ_OK;
 }
@@ -334,21 +335,23 @@ cj_status cj_get_derivatives(cj_instance *c, double *dx, size_t n) {
     cj_params p;
     double y[2];
     cj_inputs u = current_inputs(&c->core);
-    if (check_n_states(c, n) != CJ_OK) return CJ_ERROR;
+    if (check_n_states(c, n, dx) != CJ_OK) return CJ_ERROR;
     if (!active_model(c, &p, y)) return CJ_FAIL(c, "derivatives asked for before a valid parameter set");
     cj_rhs(&p, &u, c->core.time, y, dx);
     return CJ_OK;
 }
 
 cj_status cj_get_nominals(cj_instance *c, double *x, size_t n) {
-    if (check_n_states(c, n) != CJ_OK) return CJ_ERROR;
+    if (check_n_states(c, n, x) != CJ_OK) return CJ_ERROR;
     x[0] = x[1] = 1.0;
     return CJ_OK;
 }
 
 /* ---- FMU state --------------------------------------------------------------------- */
 cj_status cj_state_get(cj_instance *c, void **state) {
-    cj_core *snap = (cj_core *)(*state ? *state : malloc(sizeof(cj_core)));
+    cj_core *snap;
+    if (state == NULL) return CJ_FAIL(c, "getFMUstate: null state pointer");
+    snap = (cj_core *)(*state ? *state : malloc(sizeof(cj_core)));
     if (snap == NULL) return CJ_FAIL(c, "out of memory for an FMU state");
     *snap = c->core;
     *state = snap;
@@ -385,6 +388,7 @@ cj_status cj_state_serialize(cj_instance *c, const void *state, unsigned char *b
 cj_status cj_state_deserialize(cj_instance *c, const unsigned char *bytes, size_t size, void **state) {
     cj_serialized s;
     cj_core *snap;
+    if (state == NULL) return CJ_FAIL(c, "deserializeFMUstate: null state pointer");
     if (bytes == NULL || size != sizeof s)
         return CJ_FAIL(c, "a serialized FMU state of this FMU has %u bytes, got %u", (unsigned)sizeof s, (unsigned)size);
     memcpy(&s, bytes, sizeof s);

@@ -9,6 +9,14 @@
 
 #define S ((cj_instance *)comp)
 #define RET(expr) return (fmi2Status)(expr)
+/* nvr > 0 with a null array is refused, not dereferenced */
+#define ARRAYS(vr, nvr, values)                                                                   \
+    do {                                                                                        \
+        if ((nvr) > 0 && ((vr) == NULL || (values) == NULL)) {                                  \
+            cj_log(S, CJ_ERROR, "null value-reference or value array for %u variables", (unsigned)(nvr)); \
+            return fmi2Error;                                                                     \
+        }                                                                                       \
+    } while (0)
 #define NULL_CHECK(comp) do { if ((comp) == NULL) return fmi2Error; } while (0)
 
 static void emit2(const cj_instance *c, cj_status status, const char *category, const char *message) {
@@ -52,6 +60,7 @@ fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
     cj_output_cache cache;
     size_t i;
     NULL_CHECK(comp);
+    ARRAYS(vr, nvr, value);
     cache.valid = 0;
     for (i = 0; i < nvr; i++)
         if (cj_get_real(S, vr[i], &value[i], &cache) != CJ_OK) return fmi2Error;
@@ -62,6 +71,7 @@ fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], siz
     size_t i;
     long long v;
     NULL_CHECK(comp);
+    ARRAYS(vr, nvr, value);
     for (i = 0; i < nvr; i++) {
         if (cj_get_integer(S, vr[i], CJ_INTEGER | CJ_ENUMERATION, &v) != CJ_OK) return fmi2Error;
         value[i] = (fmi2Integer)v;
@@ -72,6 +82,7 @@ fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], siz
 fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
     size_t i;
     NULL_CHECK(comp);
+    ARRAYS(vr, nvr, value);
     for (i = 0; i < nvr; i++)
         if (cj_set_real(S, vr[i], value[i]) != CJ_OK) return fmi2Error;
     return fmi2OK;
@@ -80,6 +91,7 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
 fmi2Status fmi2SetInteger(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[]) {
     size_t i;
     NULL_CHECK(comp);
+    ARRAYS(vr, nvr, value);
     for (i = 0; i < nvr; i++)
         if (cj_set_integer(S, vr[i], CJ_INTEGER | CJ_ENUMERATION, value[i]) != CJ_OK) return fmi2Error;
     return fmi2OK;
@@ -133,7 +145,7 @@ fmi2Status fmi2EnterEventMode(fmi2Component comp) { NULL_CHECK(comp); RET(cj_me_
 
 fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *info) {
     NULL_CHECK(comp);
-    if (cj_me_check(S, "fmi2NewDiscreteStates") != CJ_OK) return fmi2Error;
+    if (cj_me_check(S, "fmi2NewDiscreteStates") != CJ_OK || info == NULL) return fmi2Error;
     info->newDiscreteStatesNeeded = fmi2False; /* the joint has no events */
     info->terminateSimulation = fmi2False;
     info->nominalsOfContinuousStatesChanged = fmi2False;
@@ -152,7 +164,8 @@ fmi2Status fmi2CompletedIntegratorStep(fmi2Component comp, fmi2Boolean noSetFMUS
                                        fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {
     (void)noSetFMUStatePriorToCurrentPoint;
     NULL_CHECK(comp);
-    if (cj_me_check(S, "fmi2CompletedIntegratorStep") != CJ_OK) return fmi2Error;
+    if (cj_me_check(S, "fmi2CompletedIntegratorStep") != CJ_OK || !enterEventMode || !terminateSimulation)
+        return fmi2Error;
     *enterEventMode = fmi2False;
     *terminateSimulation = fmi2False;
     return fmi2OK;

@@ -11,6 +11,14 @@
 
 #define S ((cj_instance *)instance)
 #define RET(expr) return (fmi3Status)(expr)
+/* nvr > 0 with a null array is refused, not dereferenced */
+#define ARRAYS(vr, nvr, values)                                                                   \
+    do {                                                                                        \
+        if ((nvr) > 0 && ((vr) == NULL || (values) == NULL)) {                                  \
+            cj_log(S, CJ_ERROR, "null value-reference or value array for %u variables", (unsigned)(nvr)); \
+            return fmi3Error;                                                                     \
+        }                                                                                       \
+    } while (0)
 #define NULL_CHECK(instance) do { if ((instance) == NULL) return fmi3Error; } while (0)
 
 static void emit3(const cj_instance *c, cj_status status, const char *category, const char *message) {
@@ -105,6 +113,7 @@ fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
     cj_output_cache cache;
     size_t i;
     NULL_CHECK(instance);
+    ARRAYS(vr, nvr, values);
     if (check_counts(instance, nvr, nValues) != fmi3OK) return fmi3Error;
     cache.valid = 0;
     for (i = 0; i < nvr; i++)
@@ -116,6 +125,7 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
                           const fmi3Float64 values[], size_t nValues) {
     size_t i;
     NULL_CHECK(instance);
+    ARRAYS(vr, nvr, values);
     if (check_counts(instance, nvr, nValues) != fmi3OK) return fmi3Error;
     for (i = 0; i < nvr; i++) {
         if (vr[i] == CJ_VR_TIME) {
@@ -134,6 +144,7 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
         size_t i;                                                                                             \
         long long v;                                                                                          \
         NULL_CHECK(instance);                                                                                 \
+        ARRAYS(vr, nvr, values);                                                                              \
         if (check_counts(instance, nvr, nValues) != fmi3OK) return fmi3Error;                                 \
         for (i = 0; i < nvr; i++) {                                                                           \
             if (cj_get_integer(S, vr[i], KIND, &v) != CJ_OK) return fmi3Error;                                \
@@ -145,6 +156,7 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
                              const fmi3##TYPE values[], size_t nValues) {                                     \
         size_t i;                                                                                             \
         NULL_CHECK(instance);                                                                                 \
+        ARRAYS(vr, nvr, values);                                                                              \
         if (check_counts(instance, nvr, nValues) != fmi3OK) return fmi3Error;                                 \
         for (i = 0; i < nvr; i++)                                                                             \
             if (cj_set_integer(S, vr[i], KIND, (long long)values[i]) != CJ_OK) return fmi3Error;              \
@@ -314,7 +326,10 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
                                     fmi3Boolean *valuesOfContinuousStatesChanged, fmi3Boolean *nextEventTimeDefined,
                                     fmi3Float64 *nextEventTime) {
     NULL_CHECK(instance);
-    if (cj_me_check(S, "fmi3UpdateDiscreteStates") != CJ_OK) return fmi3Error;
+    if (cj_me_check(S, "fmi3UpdateDiscreteStates") != CJ_OK || !discreteStatesNeedUpdate || !terminateSimulation
+        || !nominalsOfContinuousStatesChanged || !valuesOfContinuousStatesChanged || !nextEventTimeDefined
+        || !nextEventTime)
+        return fmi3Error;
     *discreteStatesNeedUpdate = fmi3False; /* the joint has no events */
     *terminateSimulation = fmi3False;
     *nominalsOfContinuousStatesChanged = fmi3False;
@@ -334,7 +349,8 @@ fmi3Status fmi3CompletedIntegratorStep(fmi3Instance instance, fmi3Boolean noSetF
                                        fmi3Boolean *enterEventMode, fmi3Boolean *terminateSimulation) {
     (void)noSetFMUStatePriorToCurrentPoint;
     NULL_CHECK(instance);
-    if (cj_me_check(S, "fmi3CompletedIntegratorStep") != CJ_OK) return fmi3Error;
+    if (cj_me_check(S, "fmi3CompletedIntegratorStep") != CJ_OK || !enterEventMode || !terminateSimulation)
+        return fmi3Error;
     *enterEventMode = fmi3False;
     *terminateSimulation = fmi3False;
     return fmi3OK;
@@ -376,12 +392,14 @@ fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance instance, fmi3Float64 
 
 fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance instance, size_t *nEventIndicators) {
     NULL_CHECK(instance);
+    NULL_CHECK(nEventIndicators);
     *nEventIndicators = 0;
     return fmi3OK;
 }
 
 fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance instance, size_t *nContinuousStates) {
     NULL_CHECK(instance);
+    NULL_CHECK(nContinuousStates);
     *nContinuousStates = CJ_N_STATES;
     return fmi3OK;
 }
