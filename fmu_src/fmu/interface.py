@@ -26,9 +26,8 @@ from __future__ import annotations
 
 import hashlib
 import json
-import uuid
-import xml.etree.ElementTree as ET
 import math
+import uuid
 from dataclasses import asdict, dataclass
 from typing import Literal
 
