@@ -157,6 +157,20 @@ class StudyStore:
     def plot_path(self, filename: str) -> Path:
         return _inside(self.dir, self.plots_dir / filename)
 
+    # -- appended: cases written by the client for workers that cannot see the folder -----
+    def write_case_bytes(self, index: int, data: bytes) -> Path:
+        """Store a case file a worker made elsewhere (Dask return mode), byte for byte, atomically.
+
+        The bytes must be a readable case file of this store's format: a truncated or foreign
+        transfer is refused instead of being stored under a final name."""
+        path = _inside(self.dir, self.case_path(index))
+        try:
+            pq.ParquetFile(pa.BufferReader(data)).schema_arrow.metadata[META_KEY]
+        except Exception as exc:
+            raise StoreError(f"case {index}: the returned bytes are not a case file ({type(exc).__name__}: {exc})") from None
+        atomic_write_bytes(path, data)
+        return path
+
 
 @dataclass
 class StoredStudy:

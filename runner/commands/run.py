@@ -27,6 +27,10 @@ def register(sub) -> None:
                    help="local worker processes (default) or a Dask cluster")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: CPU count)")
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (default: a LocalCluster)")
+    p.add_argument("--store-mode", choices=["auto", "shared", "return"], default="auto",
+                   help="dask: workers write case files into --out (shared), or return them to this process, "
+                        "which writes them (return: for workers that cannot see --out); auto (default) probes "
+                        "whether the workers see --out")
     p.add_argument("--force", action="store_true", help="rerun every case, even those with matching results")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.add_argument("--no-report", action="store_true", help="do not write report.html and index.html")
@@ -59,7 +63,8 @@ def handle(args) -> int:
         if study.spec.reference:
             claims_of_study(study.name, study.spec.reference, args.reference)
     opts = RunOptions(executor=args.executor, workers=args.workers or os.cpu_count(), scheduler=args.scheduler,
-                      force=args.force or args.update_baseline, backend=args.backend, progress=not args.quiet)
+                      force=args.force or args.update_baseline, backend=args.backend, progress=not args.quiet,
+                      store_mode=args.store_mode)
     worst = 0
     summaries = []
     for study in studies:

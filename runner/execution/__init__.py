@@ -30,7 +30,8 @@ __all__ = ["EXECUTORS", "FAULT_ENV", "MANIFEST_COLUMNS", "VOLATILE_COLUMNS", "Ca
 
 EXECUTORS: dict[str, Callable[[list[list[CaseTask]], RunOptions], Iterator[CaseRecord]]] = {
     "local": lambda chunks, opts: run_local(chunks, opts.workers or os.cpu_count() or 1),
-    "dask": lambda chunks, opts: run_dask(chunks, opts.workers or os.cpu_count() or 1, opts.scheduler),
+    "dask": lambda chunks, opts: run_dask(chunks, opts.workers or os.cpu_count() or 1, opts.scheduler,
+                                          opts.store_mode),
 }
 
 

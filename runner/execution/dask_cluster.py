@@ -9,6 +9,8 @@ from .records import CaseRecord
 from .tasks import CaseTask
 from .worker import failed_record, run_chunk
 
+WAIT_FOR_WORKERS_S = 120  # a scheduler without workers: wait this long for the first, then say so
+
 #: Dask settings for the LocalCluster the runner starts (a user's --scheduler keeps its own). Its
 #: dashboard is off, so the workers' statistical profiler (a stack sample every 10 ms) and the
 #: system monitors (every 500 ms) feed nothing; the event-loop tick (a blocked-loop diagnostic,
@@ -38,12 +40,24 @@ def start_local_cluster(workers: int):
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
 
 
-def run_dask(chunks: list[list[CaseTask]], workers: int, scheduler: str | None) -> Iterator[CaseRecord]:
-    """Chunks as Dask tasks on a scheduler (``scheduler``) or on a LocalCluster the runner starts."""
+def run_dask(chunks: list[list[CaseTask]], workers: int, scheduler: str | None,
+             store_mode: str = "auto") -> Iterator[CaseRecord]:
+    """Chunks as Dask tasks on a scheduler (``scheduler``) or on a LocalCluster the runner starts.
+
+    Before the first case: the workers' environment is checked against the client's
+    (``env_check``), the FMUs the cases need are shipped to them (``fmu_transfer``) and the
+    store mode is chosen (``store_modes``: the workers write into the shared results folder,
+    or return each chunk's files to the client, which writes them)."""
+    if not chunks:
+        return
     try:
         from dask.distributed import Client, as_completed
     except ImportError:
         raise RuntimeError("the dask executor needs the [dask] extra: pip install 'compliant-joint[dask]'") from None
+    from .env_check import check_workers, guarded, environment
+    from .fmu_transfer import upload_fmus
+    from .store_modes import choose_mode, run_chunk_returning, store_returned
+
     cluster = None
     if scheduler:
         client = Client(scheduler)
@@ -51,14 +65,28 @@ def run_dask(chunks: list[list[CaseTask]], workers: int, scheduler: str | None) 
         cluster = start_local_cluster(workers)
         client = Client(cluster)
     try:
-        futures = client.map(run_chunk, chunks, pure=False)
+        try:
+            client.wait_for_workers(1, timeout=WAIT_FOR_WORKERS_S)
+        except TimeoutError:
+            raise RuntimeError(f"no Dask worker connected to {scheduler} within {WAIT_FOR_WORKERS_S} s") from None
+        check_workers(client)
+        upload_fmus(client, [t for c in chunks for t in c])
+        mode, why = choose_mode(client, chunks[0][0].root, store_mode)
+        print(f"dask: store mode {mode} ({why})", flush=True)
+        run = run_chunk if mode == "shared" else run_chunk_returning
+        futures = client.map(guarded, [run] * len(chunks), [environment()] * len(chunks), chunks, pure=False)
         index = {f.key: c for f, c in zip(futures, chunks)}
-        for fut in as_completed(futures):
+        completed = as_completed(futures)
+        del futures  # as_completed holds each future until it is yielded: a result is freed once stored
+        for fut in completed:
             try:
-                yield from fut.result()
+                result = fut.result()
             except Exception as exc:  # includes a worker killed mid-task (KilledWorker)
-                for task in index[fut.key]:
-                    yield failed_record(task, f"dask task failed: {type(exc).__name__}: {exc}")
+                result = [failed_record(task, f"dask task failed: {type(exc).__name__}: {exc}")
+                          for task in index[fut.key]]
+            finally:
+                fut.release()
+            yield from (result if isinstance(result, list) else store_returned(result, index[fut.key]))
     finally:
         client.close()
         if cluster is not None:

@@ -40,6 +40,7 @@ class RunOptions:
     force: bool = False
     backend: str | None = None
     progress: bool = True
+    store_mode: str = "auto"  # dask: auto | shared | return (runner.execution.store_modes)
 
 
 def case_key(kind: str, case_json: dict[str, Any], backend: str | None, inputs: str | None = None) -> str:

@@ -1,0 +1,115 @@
+"""Where a Dask worker's case files go: into the shared results folder, or back to the client.
+
+Two store modes, chosen per run:
+
+- ``shared``: the workers see the client's results folder (one machine, NFS, a cluster
+  file system) and write each case's file there themselves, as the local executor does;
+- ``return``: they do not (Kubernetes pods, cloud VMs, an HPC allocation without the
+  client's disk): a worker writes a chunk's case files into a scratch folder of its own,
+  returns their bytes with the records as the chunk's one result, and the client writes
+  the bytes under their final names. The bytes are the very file a shared-mode worker
+  would have written, so both modes store identical files.
+
+``auto`` (the default) decides by probing rather than guessing: the client writes a
+token file with a random content into the results folder and every worker checks
+whether it reads that content at the same path.
+"""
+
+from __future__ import annotations
+
+import secrets
+import shutil
+import tempfile
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from ..store import StudyStore
+from .records import CaseRecord
+from .tasks import CaseTask
+from .worker import run_chunk
+
+STORE_MODES = ("auto", "shared", "return")
+PROBE_PREFIX = ".cjoint-probe-"
+
+
+@dataclass
+class ReturnedChunk:
+    """A chunk's outcome in return mode: its records and, per case that produced one, its file's bytes."""
+
+    records: list[CaseRecord]
+    files: dict[int, bytes] = field(default_factory=dict)
+
+
+def run_chunk_returning(tasks: list[CaseTask]) -> ReturnedChunk:
+    """Run a chunk on a worker that cannot see the results folder: the files go to a scratch
+    folder of the worker (removed afterwards) and come back as bytes.
+
+    The tasks are run unchanged except for their root, so the files are written by the same
+    code (``run_chunk``) as in shared mode and are the same bytes."""
+    scratch = Path(tempfile.mkdtemp(prefix="cjoint-return-"))
+    try:
+        local = [replace(t, root=str(scratch)) for t in tasks]
+        StudyStore(scratch, tasks[0].study).prepare()
+        records = run_chunk(local)
+        files = {}
+        for task, record in zip(local, records):
+            path = StudyStore(scratch, task.study).case_path(task.index)
+            if record.ok and path.exists():
+                files[task.index] = path.read_bytes()
+        return ReturnedChunk(records, files)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+
+
+def store_returned(chunk: ReturnedChunk, tasks: list[CaseTask]) -> list[CaseRecord]:
+    """Write a returned chunk's files into the client's results folder; returns its records.
+
+    A record that says ok but came without its file (it cannot happen unless a worker
+    misbehaves) is turned into a failure rather than a manifest row without a file."""
+    by_index = {t.index: t for t in tasks}
+    for record in chunk.records:
+        task = by_index[record.case]
+        data = chunk.files.get(record.case)
+        if data is not None:
+            StudyStore(Path(task.root), task.study).write_case_bytes(record.case, data)
+        elif record.ok:
+            record.status, record.error = "failed", "the worker returned no case file"
+    return chunk.records
+
+
+def _sees_token(path: str, token: str) -> bool:
+    """On a worker: whether ``path`` holds ``token`` (the client's probe file)."""
+    try:
+        return Path(path).read_text() == token
+    except OSError:
+        return False
+
+
+def probe_shared(client, root: str) -> dict[str, bool]:
+    """Whether each connected worker sees the results folder ``root`` (the path exactly as the
+    tasks name it: a relative path means the workers' own working folder).
+
+    The client writes a token file with random content into ``root``; each worker reads it."""
+    folder = Path(root)
+    folder.mkdir(parents=True, exist_ok=True)
+    token = secrets.token_hex(16)
+    name = f"{PROBE_PREFIX}{token[:12]}"
+    probe = folder / name
+    probe.write_text(token)
+    try:
+        return client.run(_sees_token, str(Path(root) / name), token)
+    finally:
+        probe.unlink(missing_ok=True)
+
+
+def choose_mode(client, root: str, requested: str) -> tuple[str, str]:
+    """The store mode of a run and why: ``requested`` unless it is ``auto``, then by probing."""
+    if requested not in STORE_MODES:
+        raise ValueError(f"unknown store mode {requested!r}; known: {', '.join(STORE_MODES)}")
+    if requested != "auto":
+        return requested, "as asked by --store-mode"
+    seen = probe_shared(client, root)
+    blind = sorted(addr for addr, ok in seen.items() if not ok)
+    if not blind:
+        return "shared", f"all {len(seen)} workers see {root}"
+    return "return", f"{len(blind)} of {len(seen)} workers do not see {root}"
