@@ -128,3 +128,21 @@ def start_cluster(base: Path, hidden: Path, workers: int, preload: Path | None =
         cluster.close()
         raise
     return cluster
+
+
+def worker_fmu() -> tuple[str, str]:
+    """On a worker (sent by value, as the workers do not import the tests): the SHA-256 of the
+    FMU its ``fmu`` backend runs, and the folder it takes it from."""
+    from runner.backends.fmu import checksum, resolve_fmu
+
+    path = resolve_fmu("c")
+    return checksum(path), str(path.parent)
+
+
+def _send_by_value() -> None:
+    import cloudpickle
+
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+
+
+_send_by_value()

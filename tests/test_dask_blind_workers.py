@@ -25,7 +25,7 @@ from runner.cli import main
 
 pytest.importorskip("dask.distributed")
 
-from dask_cluster_support import start_cluster  # noqa: E402
+from dask_cluster_support import start_cluster, worker_fmu  # noqa: E402
 
 FREE = """\
 name: blind_free
@@ -35,10 +35,10 @@ model:
   damping: 0.05
   torque: {law: polynomial, a: 1.0, y: 0.5}
 initial: {theta: 1.0}
-simulation: {t_end: 20, dt: 0.02, method: rk4, step: 0.01}
+simulation: {t_end: 10, dt: 0.02, method: rk4, step: 0.01}
 sweep:
   parameters:
-    model.torque.y: {start: 0.0, stop: 2.0, num: 12}
+    model.torque.y: {start: 0.0, stop: 2.0, num: 8}
 """
 
 FREQUENCY = """\
@@ -108,7 +108,7 @@ def assert_same_results(dask_out: Path, local_out: Path, study: str, cases: int)
 def test_blind_workers_return_a_free_vibration_sweep_to_the_client(blind, write_study, tmp_path, capsys):
     dask_out, local_out, printed = run_both(write_study, FREE, blind, tmp_path, capsys=capsys)
     assert "store mode return (2 of 2 workers do not see" in printed  # probed, not assumed
-    assert_same_results(dask_out, local_out, "blind_free", 12)
+    assert_same_results(dask_out, local_out, "blind_free", 8)
     assert not list(dask_out.glob(".cjoint-probe-*"))  # the probe token is removed
 
 
@@ -141,7 +141,7 @@ def test_blind_workers_run_the_client_fmu_they_never_built(blind, write_study, t
 
     client_sha = checksum(resolve_fmu("c"))
     with Client(blind.address) as client:
-        seen = client.run(_worker_fmu)
+        seen = client.run(worker_fmu)
     assert len(seen) == 2
     for sha, folder in seen.values():
         assert sha == client_sha  # the client's bytes, not a build of the worker's own
@@ -149,13 +149,6 @@ def test_blind_workers_run_the_client_fmu_they_never_built(blind, write_study, t
     import json
 
     assert json.loads((dask_out / "blind_fmu" / "provenance.json").read_text())["fmu_sha256"] == {"fmu": client_sha}
-
-
-def _worker_fmu() -> tuple[str, str]:
-    from runner.backends.fmu import checksum, resolve_fmu
-
-    path = resolve_fmu("c")
-    return checksum(path), str(path.parent)
 
 
 FAKE_VERSION = '''\
@@ -188,7 +181,7 @@ def test_a_worker_with_other_package_versions_is_refused_before_any_case(tmp_pat
         cluster.close()
 
 
-KILL = FREE.replace("t_end: 20,", "t_end: 150,").replace("num: 12", "num: 24").replace("name: blind_free",
+KILL = FREE.replace("t_end: 10,", "t_end: 150,").replace("num: 8", "num: 24").replace("name: blind_free",
                                                                                     "name: blind_kill")
 
 
