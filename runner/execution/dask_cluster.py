@@ -56,7 +56,7 @@ def run_dask(chunks: list[list[CaseTask]], workers: int, scheduler: str | None,
         raise RuntimeError("the dask executor needs the [dask] extra: pip install 'compliant-joint[dask]'") from None
     from .env_check import check_workers, guarded, environment
     from .fmu_transfer import upload_fmus
-    from .store_modes import choose_mode, run_chunk_returning, store_returned
+    from .store_modes import check_shared, choose_mode, run_chunk_returning, store_returned
 
     cluster = None
     if scheduler:
@@ -86,7 +86,11 @@ def run_dask(chunks: list[list[CaseTask]], workers: int, scheduler: str | None,
                           for task in index[fut.key]]
             finally:
                 fut.release()
-            yield from (result if isinstance(result, list) else store_returned(result, index[fut.key]))
+            chunk = index[fut.key]
+            if isinstance(result, list):  # shared mode, or the failed records of a lost task
+                yield from check_shared(result, chunk)
+            else:
+                yield from store_returned(result, chunk)
     finally:
         client.close()
         if cluster is not None:

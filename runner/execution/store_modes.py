@@ -113,3 +113,18 @@ def choose_mode(client, root: str, requested: str) -> tuple[str, str]:
     if not blind:
         return "shared", f"all {len(seen)} workers see {root}"
     return "return", f"{len(blind)} of {len(seen)} workers do not see {root}"
+
+
+def check_shared(records: list[CaseRecord], tasks: list[CaseTask]) -> list[CaseRecord]:
+    """Shared mode, on the client: an ok record whose file the client does not see is a failure.
+
+    The probe covers the workers connected at the start; a worker that joined later and
+    writes into a folder of its own at the same path must not leave a manifest row that
+    claims a file the client has not got."""
+    by_index = {t.index: t for t in tasks}
+    for record in records:
+        task = by_index[record.case]
+        if record.ok and not StudyStore(Path(task.root), task.study).case_path(record.case).exists():
+            record.status = "failed"
+            record.error = "the worker wrote the case file where this process cannot see it (use --store-mode return)"
+    return records
