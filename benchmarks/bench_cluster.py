@@ -7,9 +7,10 @@ Timed: ``runner.execution.execute`` with ``store_mode`` "shared" (each worker wr
 files into the results folder) and "return" (each worker sends a chunk's files as bytes to
 the client, which writes them), in alternating rounds on the same cluster. The figure is
 the median over rounds of each round's ratio return / shared (the two runs are seconds
-apart; the machine's speed drifts), with the ratio of the best times beside it. The load
-average is printed before and after: on a shared machine the client, which writes every
-file in return mode, competes with the workers for the cores.
+apart; the machine's speed drifts), with the ratio of the best times beside it, and the same
+for the CPU seconds of the client and the workers together (less sensitive to other tenants
+of the machine than wall time). The load average is printed per run: on a shared machine
+the client, which writes every file in return mode, competes with the workers for the cores.
 
 Run: python benchmarks/bench_cluster.py [--cases N] [--rounds R]
 """
@@ -51,8 +52,11 @@ def warm_worker() -> None:
     compiled.warm_up(1)
 
 
-def run_once(mode: str, study, out: Path, address: str) -> tuple[float, int, int]:
-    """One execute() of the study into ``out`` in store mode ``mode``: wall time, cases ok, bytes stored."""
+def run_once(mode: str, study, out: Path, address: str) -> tuple[float, int, int, float]:
+    """One execute() of the study into ``out`` in store mode ``mode``: wall time, cases ok, bytes stored,
+    CPU seconds of the client and the workers together."""
+    from dask.distributed import Client
+
     from runner.execution import RunOptions, execute
     from runner.run import build_tasks
     from runner.store import StudyStore
@@ -61,11 +65,15 @@ def run_once(mode: str, study, out: Path, address: str) -> tuple[float, int, int
     store = StudyStore(out, study.name)
     store.prepare()
     opts = RunOptions(executor="dask", scheduler=address, workers=2, force=True, progress=False, store_mode=mode)
-    start = time.perf_counter()
-    outcome = execute(tasks, store, opts)
-    wall = time.perf_counter() - start
+    with Client(address) as client:
+        before, cpu0 = client.run(time.process_time), time.process_time()
+        start = time.perf_counter()
+        outcome = execute(tasks, store, opts)
+        wall = time.perf_counter() - start
+        after, cpu1 = client.run(time.process_time), time.process_time()
+    cpu = cpu1 - cpu0 + sum(after[w] - before[w] for w in after)
     size = sum(p.stat().st_size for p in (store.dir / "cases").glob("*.parquet"))
-    return wall, outcome.ok, size
+    return wall, outcome.ok, size, cpu
 
 
 def main() -> None:
@@ -89,15 +97,18 @@ def main() -> None:
             with Client(cluster) as client:
                 client.run(warm_worker)
             walls: dict[str, list[float]] = {m: [] for m in MODES}
+            cpus: dict[str, list[float]] = {m: [] for m in MODES}
             for r in range(args.rounds):
                 for mode in MODES if r % 2 == 0 else MODES[::-1]:  # alternate which mode goes first
                     out = root / f"results-{r}-{mode}"
-                    wall, ok, size = run_once(mode, study, out, cluster.scheduler_address)
+                    wall, ok, size, cpu = run_once(mode, study, out, cluster.scheduler_address)
                     shutil.rmtree(out, ignore_errors=True)
                     assert ok == args.cases, f"{args.cases - ok} cases failed"
                     walls[mode].append(wall)
+                    cpus[mode].append(cpu)
                     print(f"  round {r + 1}, {mode:6s}: {wall:7.2f} s ({args.cases / wall:5.0f} cases/s, "
-                          f"{size / args.cases / 1e3:.1f} kB per file); load average {os.getloadavg()[0]:.2f}")
+                          f"{size / args.cases / 1e3:.1f} kB per file), CPU of client + workers {cpu:6.2f} s; "
+                          f"load average {os.getloadavg()[0]:.2f}")
         finally:
             cluster.close()
     paired = [ret / sh for ret, sh in zip(walls["return"], walls["shared"])]
@@ -106,6 +117,11 @@ def main() -> None:
           f"shared {min(walls['shared']):.2f} s, return {min(walls['return']):.2f} s, "
           f"{min(walls['return']) / min(walls['shared']):.2f} (target <= 1.3); medians shared "
           f"{statistics.median(walls['shared']):.2f} s, return {statistics.median(walls['return']):.2f} s")
+    cpu_paired = [ret / sh for ret, sh in zip(cpus["return"], cpus["shared"])]
+    print(f"CPU seconds of client + workers, return / shared: median of the rounds {statistics.median(cpu_paired):.2f} "
+          f"(min {min(cpu_paired):.2f}, max {max(cpu_paired):.2f}); per case shared "
+          f"{1e3 * min(cpus['shared']) / args.cases:.2f} ms, return {1e3 * min(cpus['return']) / args.cases:.2f} ms "
+          f"(best rounds); load average at the end {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 
 if __name__ == "__main__":

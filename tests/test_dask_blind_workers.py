@@ -110,6 +110,11 @@ def test_blind_workers_return_a_free_vibration_sweep_to_the_client(blind, write_
     assert "store mode return (2 of 2 workers do not see" in printed  # probed, not assumed
     assert_same_results(dask_out, local_out, "blind_free", 8)
     assert not list(dask_out.glob(".cjoint-probe-*"))  # the probe token is removed
+    before = {p.name: p.stat().st_mtime_ns for p in (dask_out / "blind_free" / "cases").iterdir()}
+    assert main(["run", str(tmp_path / "study.yaml"), "--out", str(dask_out), "-q", "--no-report",
+                 "--executor", "dask", "--scheduler", blind.address]) == 0  # resume: nothing left to run
+    assert pd.read_parquet(dask_out / "blind_free" / "cases.parquet")["cached"].all()
+    assert {p.name: p.stat().st_mtime_ns for p in (dask_out / "blind_free" / "cases").iterdir()} == before
 
 
 def test_asking_for_shared_mode_on_blind_workers_stores_nothing_on_the_client(blind, write_study, tmp_path):

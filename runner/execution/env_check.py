@@ -38,7 +38,11 @@ def check_workers(client) -> int:
     """Refuse (``WorkerEnvironmentError``) when a connected worker differs from the client;
     returns how many workers were checked."""
     mine = environment()
-    reports = client.run(environment)
+    try:
+        reports = client.run(environment)
+    except Exception as exc:  # e.g. a worker without this project: it cannot unpickle the function
+        raise WorkerEnvironmentError(f"a Dask worker could not report its environment ({type(exc).__name__}: {exc}); "
+                                     "is compliant-joint installed on the workers? No case was run.") from None
     problems = [f"worker {addr}: " + "; ".join(diff)
                 for addr, theirs in sorted(reports.items()) if (diff := differences(mine, theirs))]
     if problems:
