@@ -5,7 +5,9 @@ And `update_baseline`, which accepts small, fast, successful studies and lists t
 
 from __future__ import annotations
 
+import json
 import shutil
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -54,10 +56,14 @@ def test_same_results_exit_0_even_when_timings_and_keys_differ(tmp_path, base, c
     write_study(res, "demo", wall=7.0)  # other wall times and case keys: not compared
     write_study(res, "other", amplitude=0.3)
     (res / "index.html").write_text("<p>not a study</p>")  # reports beside the studies are ignored
-    assert diff(res, base) == 0
+    report = tmp_path / "elsewhere" / "diff.md"
+    assert diff(res, base, "--report", str(report)) == 0
     out = capsys.readouterr().out
     assert out.startswith("same: 2 studies, 4 case files")
-    assert (res / "diff-report.md").read_text().count("| pass |") == 2
+    assert report.read_text().count("| pass |") == 2
+    assert not (res / "diff-report.md").exists()  # nothing is written into the folder checked unless asked
+    assert diff(res, base) == 0
+    assert sorted(p.name for p in res.iterdir()) == ["demo", "index.html", "other"]
 
 
 def test_change_within_tolerance_is_the_same_and_beyond_is_a_regression(tmp_path, base, capsys):
@@ -88,7 +94,7 @@ def test_a_changed_category_or_status_is_a_regression(tmp_path, base):
     assert diff(res, base) == 1
 
 
-@pytest.mark.parametrize("situation", ["missing case", "extra study", "missing study", "other kind",
+@pytest.mark.parametrize("situation", ["missing case", "missing study", "other kind",
                                        "missing folder", "new column", "missing case file"])
 def test_what_cannot_be_compared_exits_2(tmp_path, base, situation, capsys):
     res = tmp_path / "res"
@@ -96,8 +102,6 @@ def test_what_cannot_be_compared_exits_2(tmp_path, base, situation, capsys):
                 kind="forced" if situation == "other kind" else "free_vibration")
     if situation != "missing study":
         write_study(res, "other", amplitude=0.3)
-    if situation == "extra study":
-        write_study(res, "third")
     if situation == "missing folder":
         res = tmp_path / "nothing-here"
     if situation == "new column":
@@ -203,3 +207,81 @@ def test_a_longer_run_is_a_regression_though_its_common_part_agrees(tmp_path, ba
 
     _rewrite_case(res, "demo", 1, longer)
     assert diff(res, base) == 1
+
+
+def test_a_study_the_baseline_does_not_hold_is_new_not_a_failure_unless_strict(tmp_path, base, capsys):
+    res = tmp_path / "res"
+    shutil.copytree(base, res)
+    write_study(res, "brand_new", amplitude=0.7)  # e.g. a thesis study too slow for the CI baseline
+    assert diff(res, base) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("same: 2 studies") and "1 new study not in the baseline, not compared" in out
+    assert diff(res, base, "--strict") == 2
+    assert "brand_new has no baseline" in capsys.readouterr().out
+    shutil.rmtree(res / "demo")  # a study the baseline holds must be there, new studies or not
+    assert diff(res, base) == 2
+
+
+def _large_change(tmp_path: Path) -> Path:
+    res = tmp_path / "large"
+    write_study(res, "demo", amplitude=0.1 * (1 + 1e-3))
+    write_study(res, "other", amplitude=0.3)
+    return res
+
+
+def _expected_worst_omega() -> float:
+    """The worst deviation of the regression of ``_large_change``, from the construction of ``write_study``:
+    omega of case 1 scaled by 1 + 1e-3, outside a tube of half-height rtol 1e-6 times the baseline's range."""
+    theta = 0.2 * np.exp(-0.02 * T) * np.cos(3 * T)
+    omega = np.gradient(theta, T)
+    return float(np.max(np.abs(1e-3 * omega)) - 1e-6 * np.ptp(omega))
+
+
+def test_json_output_parses_and_names_the_worst_deviation_with_its_unit(tmp_path, base, capsys):
+    capsys.readouterr()
+    assert diff(_large_change(tmp_path), base, "--format", "json") == 1
+    data = json.loads(capsys.readouterr().out, parse_constant=lambda c: pytest.fail(f"{c} is not JSON"))
+    assert (data["exit_code"], data["verdict"]) == (1, "regression")
+    worst = data["worst"]
+    assert (worst["study"], worst["where"], worst["column"], worst["unit"]) == ("demo", "case 1", "omega", "rad/s")
+    assert worst["worst"] == pytest.approx(_expected_worst_omega(), rel=1e-9)
+    assert {s["study"]: s["verdict"] for s in data["studies"]} == {"demo": "fail", "other": "pass"}
+    assert any(r["column"] == "theta_max_abs" and r["unit"] == "rad" for r in data["differences"])
+    # the text summary prints the same worst deviation, with its unit
+    assert diff(_large_change(tmp_path), base) == 1
+    assert f"worst deviation {_expected_worst_omega():.3g} rad/s (demo case 1, omega" in capsys.readouterr().out
+
+
+def _junit(path: Path) -> list[dict]:
+    root = ET.parse(path).getroot()
+    assert root.tag == "testsuites" and root[0].tag == "testsuite"
+    out = []
+    for case in root.iter("testcase"):
+        outcome = [child for child in case if child.tag in ("failure", "error", "skipped")]
+        out.append({"classname": case.get("classname"), "name": case.get("name"),
+                    "outcome": outcome[0].tag if outcome else "pass",
+                    "message": outcome[0].get("message") if outcome else ""})
+    assert int(root.get("tests")) == len(out)
+    assert int(root.get("failures")) == sum(c["outcome"] == "failure" for c in out)
+    return out
+
+
+def test_junit_names_every_study_and_case_and_fails_with_the_worst_deviation(tmp_path, base):
+    res = _large_change(tmp_path)
+    write_study(res, "brand_new")
+    xml = tmp_path / "ci" / "diff.xml"
+    assert diff(res, base, "--junit", str(xml)) == 1
+    cases = _junit(xml)
+    assert {c["classname"] for c in cases} == {"demo", "other", "brand_new"}
+    assert {(c["classname"], c["name"]) for c in cases if c["classname"] != "brand_new"} == {
+        (s, w) for s in ("demo", "other") for w in ("manifest", "case 0", "case 1")}
+    by = {(c["classname"], c["name"]): c for c in cases}
+    assert by[("brand_new", "study")]["outcome"] == "skipped"
+    assert all(by[("other", w)]["outcome"] == "pass" for w in ("manifest", "case 0", "case 1"))
+    failed = by[("demo", "case 1")]
+    assert failed["outcome"] == "failure"
+    assert f"worst deviation {_expected_worst_omega():.3g} rad/s" in failed["message"]
+    # theta_max_abs of case 1 (row 1): 0.2 (1 + 1e-3) against 0.2, |a - b| in rad
+    assert "worst deviation 0.0002 rad (demo manifest, theta_max_abs in row 1)" in by[("demo", "manifest")]["message"]
+    assert diff(res, base, "--junit", str(xml), "--strict") == 2
+    assert {c["outcome"] for c in _junit(xml) if c["classname"] == "brand_new"} == {"error"}

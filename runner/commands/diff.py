@@ -10,12 +10,14 @@ def register(sub) -> None:
 
     p = sub.add_parser("diff", help="compare a results folder with a baseline (exit 0 same, 1 regression, "
                                     "2 cannot compare)",
-                       description="Compare every study of RESULTS with the same study of BASELINE, case by case "
+                       description="Compare every study of BASELINE with the same study of RESULTS, case by case "
                                    "and column by column: time series by a tolerance tube, numbers by "
-                                   "|a - b| <= atol + rtol |b|, everything else exactly, and each claim's verdict where "
-                                   "both have a verdicts.json; timings and provenance are ignored. Prints the differences and writes a markdown diff report. Exit 0 when "
-                                   "the same, 1 when some value differs (regression), 2 when the folders cannot be "
-                                   "compared (missing folder, different studies, missing cases, new columns).")
+                                   "|a - b| <= atol + rtol |b|, everything else exactly, and each claim's verdict "
+                                   "where both have a verdicts.json; timings and provenance are ignored. Studies "
+                                   "only in RESULTS are listed as new and not compared (--strict: exit 2). Prints "
+                                   "the differences and the worst deviation with its unit. Exit 0 when the same, "
+                                   "1 when some value differs (regression), 2 when the folders cannot be compared "
+                                   "(missing folder, a baseline study missing, missing cases, new columns).")
     p.add_argument("results", type=Path, metavar="RESULTS", help="results folder (e.g. a fresh run)")
     p.add_argument("baseline", type=Path, metavar="BASELINE", help="accepted results (e.g. results/baseline)")
     p.add_argument("--atol", type=float, default=DIFF_ATOL, help=f"absolute tolerance, SI units (default {DIFF_ATOL:g})")
@@ -24,15 +26,23 @@ def register(sub) -> None:
                         f"(default {DIFF_RTOL:g})")
     p.add_argument("--xtol", type=float, default=DIFF_XTOL,
                    help=f"tube half-width in time [s], lets events move a little (default {DIFF_XTOL:g})")
+    p.add_argument("--strict", action="store_true",
+                   help="a study in RESULTS that the baseline does not hold cannot be compared (exit 2)")
     p.add_argument("--report", type=Path, default=None, metavar="PATH",
-                   help="where to write the diff report (default: RESULTS/diff-report.md)")
+                   help="write a markdown diff report to PATH (default: none; nothing is written into the "
+                        "folders compared)")
+    p.add_argument("--junit", type=Path, default=None, metavar="FILE",
+                   help="write JUnit XML to FILE (a testcase per compared manifest, case file and claim, "
+                        "classname the study) for a CI system's test page")
+    p.add_argument("--format", choices=("text", "json"), default="text",
+                   help="what to print: the table and a summary (text), or the whole diff as JSON (json)")
     p.set_defaults(handler=handle)
 
 
 def handle(args) -> int:
     import sys
 
-    from ..regression.diff_report import format_table, write_diff_report
+    from ..regression.diff_report import format_table, print_json, write_diff_junit, write_diff_report
     from ..regression.results_diff import DiffTolerances, diff_results
 
     for name in ("atol", "rtol", "xtol"):
@@ -44,12 +54,18 @@ def handle(args) -> int:
         print("error: --atol or --rtol must be > 0 (a tolerance tube of zero height asks for bit equality)",
               file=sys.stderr)
         return 2
-    diff = diff_results(args.results, args.baseline, DiffTolerances(args.atol, args.rtol, args.xtol))
-    table = format_table(diff.differences())
-    if table:
-        print(table)
-    print(diff.summary())
-    report = args.report or (args.results / "diff-report.md" if args.results.is_dir() else None)
-    if report is not None:
-        print(f"diff report: {write_diff_report(diff, report).resolve()}")
+    diff = diff_results(args.results, args.baseline, DiffTolerances(args.atol, args.rtol, args.xtol), args.strict)
+    # with --format json, stdout holds the JSON only; where the files went is said on stderr
+    say = sys.stderr if args.format == "json" else sys.stdout
+    if args.format == "json":
+        print(print_json(diff))
+    else:
+        table = format_table(diff.differences())
+        if table:
+            print(table)
+        print(diff.summary())
+    if args.report is not None:
+        print(f"diff report: {write_diff_report(diff, args.report).resolve()}", file=say)
+    if args.junit is not None:
+        print(f"junit: {write_diff_junit(diff, args.junit).resolve()}", file=say)
     return diff.exit_code

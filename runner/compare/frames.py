@@ -23,7 +23,7 @@ columns: any fail -> fail, else any not comparable -> not comparable, else pass.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Iterable, Literal, Mapping
 
 import numpy as np
@@ -60,6 +60,7 @@ class ColumnComparison:
     worst_deviation: float = np.nan
     worst_at: float = np.nan
     trajectory: TrajectoryComparison | None = None  # the tube, for the report's plot
+    unit: str = ""  # the column's unit (the baseline's), which ``worst_deviation`` is in
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,6 +105,8 @@ def compare_frames(result: pd.DataFrame, baseline: pd.DataFrame, *, x: str | Non
     for name in names:
         out[name] = _compare_column(name, result, baseline, x if series else None, same_length, tolerances,
                                     result_units, baseline_units)
+    units = {**(result_units or {}), **(baseline_units or {})}
+    out = {name: replace(c, unit=units.get(name, "")) for name, c in out.items()}
     return FrameComparison(combine(c.verdict for c in out.values()), out, series)
 
 

@@ -14,6 +14,7 @@ import numpy as np
 
 from ..compare.trajectory import TrajectoryComparison
 from ..compare.verdict import Verdict
+from ..wording import unit_suffix
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,7 +70,7 @@ def claim_statement(claim: Any) -> str:
     kind = claim.type
     if kind == "scalar":
         tol = ", ".join(f"{n} {v:g}" for n, v in (("rtol", claim.rtol), ("atol", claim.atol)) if v) or "exact"
-        return f"{claim.quantity} = {claim.value:g} {claim.unit}".rstrip() + f" ({tol})"
+        return f"{claim.quantity} = {claim.value:g}{unit_suffix(claim.unit)} ({tol})"
     if kind == "qualitative":
         return f"{claim.quantity}: {claim.expected}"
     if kind == "ordering":
@@ -82,10 +83,10 @@ def claim_statement(claim: Any) -> str:
 
 
 def fmt_value(value: Any, unit: str = "") -> str:
-    """A value with its unit, numbers to 6 significant digits."""
+    """A value with its unit, numbers to 6 significant digits (no unit printed for a dimensionless "1")."""
     if isinstance(value, (float, np.floating)):
-        return f"{value:.6g} {unit}".rstrip()
-    return f"{value} {unit}".rstrip()
+        return f"{value:.6g}{unit_suffix(unit)}"
+    return f"{value}{unit_suffix(unit)}"
 
 
 def listed(items: list[str], sep: str = "; ", most: int = 8) -> str:

@@ -101,7 +101,11 @@ def series_reference(claim: Any, reference_dir: Path) -> tuple[pd.DataFrame, dic
     try:
         path = resolve(claim.file, reference_dir)
         frame, units = read_table(path)
-    except Exception as exc:  # a missing or unreadable file makes the claim not comparable
+    except FileNotFoundError:  # a sentence naming the file, not "[Errno 2] No such file ..." with a machine path
+        return f"the reference series file {claim.file} is not in the reference folder"
+    except OSError as exc:
+        return f"the reference series file {claim.file} cannot be read: {exc.strerror or type(exc).__name__}"
+    except Exception as exc:  # an unreadable file makes the claim not comparable
         return f"reference series {claim.file!r}: {exc}"
     missing = [c for c in (claim.x, claim.y) if c not in frame.columns]
     if missing:

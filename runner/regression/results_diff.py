@@ -11,11 +11,15 @@ a claim judged on one side only cannot be compared.
 
 Exit code of ``cjoint diff`` (``ResultsDiff.exit_code``):
 
-- 2, cannot compare: a folder is missing or holds no study, the two folders hold
-  different studies, a study's cases differ (missing or extra), its kind changed, or
+- 2, cannot compare: a folder is missing or holds no study, a study of the baseline is
+  missing in the results, a study's cases differ (missing or extra), its kind changed, or
   (when nothing failed) a column is new, gone, or changed unit or type;
 - 1, regression: some value is outside the tolerances, or a claim's verdict changed;
 - 0, same.
+
+The baseline decides what is compared: a study only in the results (a study the
+baseline does not keep, e.g. one too slow for CI) is listed as new and compared with
+nothing; with ``strict`` it cannot be compared (exit 2).
 
 """
 
@@ -25,6 +29,7 @@ import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 
@@ -36,6 +41,7 @@ from ..execution.records import VOLATILE_COLUMNS
 from ..paths import DIFF_ATOL, DIFF_RTOL, DIFF_XTOL
 from ..reference.verdicts_file import VERDICTS_NAME, StudyVerdicts
 from ..store import StoreError, StudyStore
+from ..wording import counted, with_unit
 
 IGNORED = VOLATILE_COLUMNS  # wall time, reuse flag, case key: they change without the results changing
 TIMING = re.compile(r"(^|_)(wall_time|elapsed|cpu_time|run_time|runtime)(_|$)")
@@ -105,6 +111,9 @@ class ResultsDiff:
     tolerances: DiffTolerances
     studies: list[StudyDiff] = field(default_factory=list)
     problems: list[str] = field(default_factory=list)  # folder-level: missing folders, different studies
+    new_studies: list[str] = field(default_factory=list)  # in the results only: not compared
+    missing_studies: list[str] = field(default_factory=list)  # in the baseline only: cannot compare
+    strict: bool = False  # a new study cannot be compared (it is in ``problems`` too)
 
     @property
     def structural(self) -> list[str]:
@@ -124,39 +133,98 @@ class ResultsDiff:
         return 2 if Verdict.NOT_COMPARABLE in verdicts else 0
 
     def differences(self) -> list[dict]:
-        """One row per column that is not the same (study, where, column, verdict, worst, at, reason)."""
-        rows = [{"study": "", "where": "", "column": "", "verdict": "not comparable", "worst": math.nan,
-                 "at": math.nan, "reason": p} for p in self.structural]
+        """One row per column that is not the same (study, where, column, verdict, worst, unit, at, reason)."""
+        rows = [_row("", "", "", Verdict.NOT_COMPARABLE, p) for p in self.structural]
         for s in self.studies:
-            parts = ([("manifest", s.manifest)] if s.manifest else []) + [(f"case {c}", d) for c, d in s.cases.items()]
-            for where, frame in parts:
-                for col in frame.columns.values():
-                    if col.verdict is not Verdict.PASS:
-                        rows.append({"study": s.name, "where": where, "column": col.column, "verdict": str(col.verdict),
-                                     "worst": col.worst_deviation, "at": col.worst_at, "reason": col.reason})
-            rows += [{"study": s.name, "where": "verdicts", "column": v.claim, "verdict": str(v.verdict),
-                      "worst": math.nan, "at": math.nan, "reason": v.reason}
+            for where, col in column_outcomes(s):
+                if col.verdict is not Verdict.PASS:
+                    rows.append(_row(s.name, where, col.column, col.verdict, col.reason, col))
+            rows += [_row(s.name, "verdicts", v.claim, v.verdict, v.reason)
                      for v in s.verdicts if v.verdict is not Verdict.PASS]
         return rows
+
+    def worst(self) -> dict | None:
+        """The largest deviation of all compared columns (see ``worst_of``); None when no number was compared."""
+        return worst_of([(s.name, where, col) for s in self.studies for where, col in column_outcomes(s)])
 
     def summary(self) -> str:
         word = {0: "same", 1: "REGRESSION", 2: "CANNOT COMPARE"}[self.exit_code]
         n_cases = sum(len(s.cases) for s in self.studies)
         n_claims = sum(len(s.verdicts) for s in self.studies)
-        claims = f", {n_claims} claim verdicts" if n_claims else ""
-        return (f"{word}: {len(self.studies)} studies, {n_cases} case files{claims} compared against {self.baseline} "
-                f"(atol {self.tolerances.atol:g}, rtol {self.tolerances.rtol:g}, xtol {self.tolerances.xtol:g}); "
-                f"{len(self.differences())} differences")
+        claims = f", {counted(n_claims, 'claim verdict')}" if n_claims else ""
+        new = (f"; {counted(len(self.new_studies), 'new study')} not in the baseline, not compared"
+               f"{' (--strict: cannot compare)' if self.strict else ''}" if self.new_studies else "")
+        return (f"{word}: {counted(len(self.studies), 'study')}, {counted(n_cases, 'case file')}{claims} compared "
+                f"against {self.baseline} (atol {self.tolerances.atol:g}, rtol {self.tolerances.rtol:g}, "
+                f"xtol {self.tolerances.xtol:g}); {counted(len(self.differences()), 'difference')}{new}; "
+                f"{worst_text(self.worst())}")
+
+
+def column_outcomes(study: StudyDiff) -> list[tuple[str, Any]]:
+    """(where, column comparison) of every compared column of a study: the manifest's, then each case file's."""
+    parts = ([("manifest", study.manifest)] if study.manifest else []) + [(f"case {c}", d)
+                                                                        for c, d in study.cases.items()]
+    return [(where, col) for where, frame in parts for col in frame.columns.values()]
+
+
+def worst_of(columns: list[tuple[str, str, Any]]) -> dict | None:
+    """The worst of (study, where, column comparison): a failed column before a passed one, then the largest
+    deviation (beyond the tube for series, |a - b| for numbers), in that column's unit.
+
+    Deviations of columns with different units are ranked by their numbers alone: the unit is printed
+    beside the value, so the reader sees what was compared. Exact columns (text, integers) have no number.
+    """
+    def rank(item: tuple[str, str, Any]) -> tuple[bool, float]:
+        col = item[2]
+        value = col.worst_deviation
+        return col.verdict is Verdict.FAIL, (value if value == value else -math.inf)
+
+    numbered = [c for c in columns if c[2].worst_deviation == c[2].worst_deviation or c[2].verdict is Verdict.FAIL]
+    if not numbered:
+        return None
+    study, where, col = max(numbered, key=rank)
+    return {"study": study, "where": where, "column": col.column, "verdict": str(col.verdict),
+            "worst": _number(col.worst_deviation), "unit": col.unit, "at": _number(col.worst_at),
+            "at_unit": "s" if col.method in ("tube", "range") else "row", "reason": col.reason}
+
+
+def worst_text(worst: dict | None) -> str:
+    """"worst deviation 1.2e-05 rad (demo case 0, theta at 2.5 s)"; every number with its unit."""
+    if worst is None:
+        return "no number compared"
+    where = f"{worst['study']} {worst['where']}, {worst['column']}"
+    if worst["worst"] is None:  # an exact column (text, integers) differs: no number to show
+        return f"worst difference: {where} ({worst['reason']})"
+    if worst["worst"] == 0:  # no column deviates at all (series: nothing outside its tube): no unit to name
+        return "worst deviation 0 (every compared number within its tolerance, series inside their tubes)"
+    value = f"{worst['worst']:.3g}"
+    if worst["at"] is not None and worst["worst"]:
+        where += f" at {worst['at']:.6g} s" if worst["at_unit"] == "s" else f" in row {int(worst['at'])}"
+    return f"worst deviation {with_unit(value, worst['unit'], '(dimensionless)')} ({where})"
+
+
+def _number(value: float) -> float | None:
+    """A finite float, or None (JSON has no NaN or inf; an inf deviation means values appeared or vanished)."""
+    return float(value) if value is not None and math.isfinite(value) else None
+
+
+def _row(study: str, where: str, column: str, verdict: Verdict, reason: str, col: Any = None) -> dict:
+    return {"study": study, "where": where, "column": column, "verdict": str(verdict),
+            "worst": col.worst_deviation if col is not None else math.nan,
+            "unit": col.unit if col is not None else "", "at": col.worst_at if col is not None else math.nan,
+            "reason": reason}
 
 
 def study_names(root: Path) -> dict[str, Path]:
     return {p.name: p for p in sorted(Path(root).iterdir()) if (p / "cases.parquet").is_file()}
 
 
-def diff_results(results: Path, baseline: Path, tolerances: DiffTolerances = DiffTolerances()) -> ResultsDiff:
-    """Compare every study of ``results`` with the same study in ``baseline``."""
+def diff_results(results: Path, baseline: Path, tolerances: DiffTolerances = DiffTolerances(),
+                 strict: bool = False) -> ResultsDiff:
+    """Compare every study of ``baseline`` with the same study in ``results``; studies only in ``results``
+    are new (listed, not compared), or cannot be compared when ``strict``."""
     results, baseline = Path(results), Path(baseline)
-    diff = ResultsDiff(results, baseline, tolerances)
+    diff = ResultsDiff(results, baseline, tolerances, strict=strict)
     for label, folder in (("results", results), ("baseline", baseline)):
         if not folder.is_dir():
             diff.problems.append(f"the {label} folder {folder} does not exist")
@@ -167,8 +235,11 @@ def diff_results(results: Path, baseline: Path, tolerances: DiffTolerances = Dif
         diff.problems.append(f"no study in the baseline folder {baseline}")
     if not ours:
         diff.problems.append(f"no study in the results folder {results}")
-    diff.problems += [f"study {n} is in the baseline but not in the results" for n in sorted(set(theirs) - set(ours))]
-    diff.problems += [f"study {n} has no baseline" for n in sorted(set(ours) - set(theirs))]
+    diff.missing_studies = sorted(set(theirs) - set(ours))
+    diff.problems += [f"study {n} is in the baseline but not in the results" for n in diff.missing_studies]
+    diff.new_studies = sorted(set(ours) - set(theirs))
+    if strict:
+        diff.problems += [f"study {n} has no baseline (--strict)" for n in diff.new_studies]
     for name in sorted(set(ours) & set(theirs)):
         diff.studies.append(diff_study(ours[name], theirs[name], tolerances))
     return diff
