@@ -1,7 +1,8 @@
 """A few helpers to write plain, valid HTML without a template engine (everything escaped).
 
 The pages are meant to be opened from disk: one inline style sheet, images by relative
-links, no scripts.
+links, and at most one inline script (sorting and filtering the verdict tables; the page
+reads the same without it). Nothing is loaded from the network.
 """
 
 from __future__ import annotations
@@ -23,7 +24,14 @@ figcaption { font-size: 0.85em; color: #555; }
 .finding { margin: 0.5em 0; padding: 0.5em 0.75em; border-left: 4px solid #c33; background: #fbeeee; }
 .error { padding: 0.5em 0.75em; border-left: 4px solid #c90; background: #fff6dd; }
 .muted { color: #666; font-size: 0.9em; } code { font-size: 0.95em; }
-.wide { overflow-x: auto; }
+.wide { overflow-x: auto; max-width: 100%; }
+table.claims { width: 100%; table-layout: fixed; }
+table.claims td { overflow-wrap: anywhere; } table.claims th { overflow-wrap: normal; }
+table.claims td.verdict { white-space: normal; }
+table.sortable th { cursor: pointer; user-select: none; }
+table.sortable th[aria-sort="ascending"]::after { content: " \25B2"; }
+table.sortable th[aria-sort="descending"]::after { content: " \25BC"; }
+.filters { display: flex; flex-wrap: wrap; gap: 0.5em 1em; align-items: center; }
 """.strip()
 
 VERDICT_CLASS = {"pass": "pass", "fail": "fail", "not comparable": "nc"}
@@ -51,10 +59,13 @@ def verdict_cell(verdict: Any) -> str:
     return f'<td class="verdict {VERDICT_CLASS.get(word, "")}">{esc(word)}</td>'
 
 
-def table(headers: Sequence[str], rows: Iterable[str], attrs: str = "") -> str:
-    """A table from ready ``<tr>`` rows (see ``tr``)."""
+def table(headers: Sequence[str], rows: Iterable[str], attrs: str = "", colgroup: str = "") -> str:
+    """A table from ready ``<tr>`` rows (see ``tr``), in a box that scrolls sideways when the table is wider than
+    the page (so a wide case table never pushes the page's other content off screen); ``colgroup``: ready
+    ``<col>`` elements."""
     head = "".join(f"<th>{esc(h)}</th>" for h in headers)
-    return (f"<div class=\"wide\"><table{(' ' + attrs) if attrs else ''}><thead><tr>{head}</tr></thead>"
+    cols = f"<colgroup>{colgroup}</colgroup>" if colgroup else ""
+    return (f"<div class=\"wide\"><table{(' ' + attrs) if attrs else ''}>{cols}<thead><tr>{head}</tr></thead>"
             f"<tbody>{''.join(rows)}</tbody></table></div>")
 
 
@@ -70,8 +81,14 @@ def td(text: Any, cls: str = "", raw: bool = False) -> str:
     return f'<td class="{cls}">{content}</td>' if cls else f"<td>{content}</td>"
 
 
-def link(href: str, text: Any) -> str:
-    return f'<a href="{esc(href)}">{esc(text)}</a>'
+def link(href: str, text: Any, wrap: bool = False) -> str:
+    """A link; ``wrap``: the text may break after underscores (see ``breakable``)."""
+    return f'<a href="{esc(href)}">{breakable(text) if wrap else esc(text)}</a>'
+
+
+def breakable(text: Any) -> str:
+    """Escaped text that a narrow cell may break after an underscore (``ch4_fig4_3`` rather than mid-word)."""
+    return esc(text).replace("_", "_<wbr>")
 
 
 def figure(src: str, caption: str) -> str:
@@ -79,6 +96,11 @@ def figure(src: str, caption: str) -> str:
             f"<figcaption>{esc(caption)}</figcaption></figure>")
 
 
-def page(title: str, body: str) -> str:
-    return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8"><title>{esc(title)}</title>'
-            f"<style>{STYLE}</style></head><body>\n{body}\n</body></html>\n")
+def page(title: str, body: str, script: str = "") -> str:
+    """A whole page; ``script`` is inline JavaScript run at the end of the body (no ``</script>`` inside)."""
+    if "</script" in script.lower():
+        raise ValueError("an inline script cannot contain </script>")
+    tail = f"\n<script>\n{script}\n</script>" if script else ""
+    return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+            f'<meta name="viewport" content="width=device-width, initial-scale=1"><title>{esc(title)}</title>'
+            f"<style>{STYLE}</style></head><body>\n{body}{tail}\n</body></html>\n")

@@ -22,8 +22,12 @@ from ..reference.evaluate import StudyResults, evaluate_claims
 from ..reference.verdicts_file import ClaimVerdict, StudyVerdicts
 from ..store import atomic_write_bytes
 from ..study.errors import StudyError
+from ..wording import counted
 from . import html as h
+from .claim_table import SCRIPT, VERDICT_HEADERS, verdict_rows, verdict_table
 from .figures import scalar_overview, series_overlay
+
+__all__ = ["REPORT_NAME", "VERDICT_HEADERS", "disagreement", "verdict_rows", "write_study_report"]
 
 REPORT_NAME = "report.html"
 FIGURE_PREFIX = "claim-"  # report figures in plots/; the kind's own figures keep other names
@@ -50,7 +54,7 @@ def write_study_report(study_dir: Path, reference_dir: Path = REFERENCE_DIR, ind
     verdicts.write(results.dir)
     figures = _claim_figures(results, claim_results)
     body = _render(results, verdicts, figures, index_href)
-    atomic_write_bytes(results.dir / REPORT_NAME, h.page(f"{verdicts.study}: report", body).encode())
+    atomic_write_bytes(results.dir / REPORT_NAME, h.page(f"{verdicts.study}: report", body, SCRIPT).encode())
     return verdicts
 
 
@@ -59,11 +63,12 @@ def disagreement(v: ClaimVerdict) -> str:
     said = f"“{v.quote}”" if v.quote else v.statement
     sentence = (f"{v.source} says {said}" + (f" ({v.statement})" if v.quote else "")
                 + f"; the computed physics gives {v.computed or 'otherwise'}")
-    detail = v.reason
+    details = [v.reason] if v.reason else []
     if not math.isnan(v.fraction_outside) and v.type == "series":
-        detail = f"{h.share(v.fraction_outside)} of the points lie outside the tolerance tube; {detail}"
+        details.insert(0, f"{h.share(v.fraction_outside)} of the points lie outside the tolerance tube")
+    detail = f" ({'; '.join(details)})" if details else ""  # no empty "()" when a claim has no reason to add
     why = v.note or "the claims file records no explanation yet; the cause is not known"
-    return f"{sentence} ({detail}). Why: {why}"
+    return f"{sentence}{detail}. Why: {why}"
 
 
 def _claim_figures(results: StudyResults, claim_results: list[ClaimResult]) -> dict[str, Path]:
@@ -83,28 +88,12 @@ def _claim_figures(results: StudyResults, claim_results: list[ClaimResult]) -> d
     return figures
 
 
-def verdict_rows(study: str, verdicts: list[ClaimVerdict], study_link: str | None = None) -> list[str]:
-    """Rows of the verdict table (shared with the index, which adds the study column)."""
-    rows = []
-    for v in verdicts:
-        cells = [h.td(h.link(study_link, study), raw=True)] if study_link is not None else []
-        cells += [h.td(v.claim), h.td(v.type), h.td(v.source), h.td(v.statement + (f" — “{v.quote}”" if v.quote else "")),
-                  h.td(v.computed), h.verdict_cell(v.verdict),
-                  h.td(f"{h.number(v.worst_deviation)} {v.deviation_unit}".strip(), "num"),
-                  h.td(h.share(v.fraction_outside), "num"), h.td(v.reason)]
-        rows.append(h.tr(cells, data_study=study, data_claim=v.claim, data_verdict=str(v.verdict)))
-    return rows
-
-
-VERDICT_HEADERS = ["claim", "type", "source", "claimed", "computed", "verdict", "worst deviation",
-                   "share outside", "reason"]
-
-
 def _render(results: StudyResults, report: StudyVerdicts, figures: dict[str, Path], index_href: str | None) -> str:
     parts = [f"<h1>{h.esc(report.title or report.study)}</h1>"]
     nav = f"{h.link(index_href, 'all studies')} · " if index_href else ""
     parts.append(f'<p class="muted">{nav}study <code>{h.esc(report.study)}</code>, kind <code>{h.esc(report.kind)}</code>'
-                 f", source: {h.esc(report.source or 'not stated')}; {report.ok} of {report.cases} cases ok.</p>")
+                 f", source: {h.esc(report.source or 'not stated')}; {report.ok} of {counted(report.cases, 'case')} "
+                 "ok.</p>")
     parts.append(_verdict_section(report))
     parts.append(_figure_section(results, report, figures))
     parts.append(_cases_section(results))
@@ -123,8 +112,8 @@ def _verdict_section(report: StudyVerdicts) -> str:
                    f"{h.esc(report.error)}</p>")
         return "\n".join(out)
     counts = ", ".join(f"{report.count(v)} {v}" for v in Verdict)
-    out.append(f"<p>{len(report.claims)} claims from <code>{h.esc(report.reference)}</code>: {counts}.</p>")
-    out.append(h.table(VERDICT_HEADERS, verdict_rows(report.study, report.claims), 'id="verdicts"'))
+    out.append(f"<p>{counted(len(report.claims), 'claim')} from <code>{h.esc(report.reference)}</code>: {counts}.</p>")
+    out.append(verdict_table(False, verdict_rows(report.study, report.claims)))
     fails = [v for v in report.claims if v.verdict is Verdict.FAIL]
     if fails:
         out.append("<h2>Where the source disagrees with the computed physics</h2>")
@@ -167,7 +156,8 @@ def _cases_section(results: StudyResults) -> str:
         cells = [h.td(h.number(row[c]), "num" if isinstance(row[c], float) else "") for c in columns]
         cells.append(h.td(row.get("error") or ""))
         rows.append(h.tr(cells))
-    more = (f"<p class='muted'>The first {MAX_CASE_ROWS} of {len(frame)} cases; all are in cases.parquet.</p>"
+    more = (f"<p class='muted'>The first {MAX_CASE_ROWS} of {counted(len(frame), 'case')}; all are in "
+            "cases.parquet.</p>"
             if len(frame) > MAX_CASE_ROWS else "")
     return "<h2>Cases and derived scalars</h2>" + h.table(headers, rows) + more
 
