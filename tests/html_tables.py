@@ -72,3 +72,37 @@ class _TableParser(HTMLParser):
             self._row = None
         elif tag == "table" and self._in_table:
             self._in_table = False
+
+
+def table_headers(path: Path, table_id: str) -> list[str]:
+    """The header cells of the page's table ``id=table_id``, in order."""
+    parser = _HeaderParser(table_id)
+    parser.feed(Path(path).read_text(encoding="utf-8"))
+    parser.close()
+    return parser.headers
+
+
+class _HeaderParser(HTMLParser):
+    def __init__(self, table_id: str) -> None:
+        super().__init__()
+        self.table_id = table_id
+        self.headers: list[str] = []
+        self._in_table = False
+        self._cell: list[str] | None = None
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        if tag == "table" and dict(attrs).get("id") == self.table_id:
+            self._in_table = True
+        elif self._in_table and tag == "th":
+            self._cell = []
+
+    def handle_data(self, data: str) -> None:
+        if self._cell is not None:
+            self._cell.append(data)
+
+    def handle_endtag(self, tag: str) -> None:
+        if tag == "th" and self._cell is not None:
+            self.headers.append("".join(self._cell).strip())
+            self._cell = None
+        elif tag == "table":
+            self._in_table = False

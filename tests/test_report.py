@@ -10,14 +10,16 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import shutil
+import xml.etree.ElementTree as ET
 from html.parser import HTMLParser
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from html_tables import index_studies, index_verdicts
+from html_tables import index_studies, index_verdicts, table_headers
 from runner.cli import main
 from runner.report import write_index
 
@@ -61,7 +63,7 @@ claims:
 EXPECTED = {"analytic_curve": "pass", "period_pi": "pass", "thesis_period": "fail", "damping_slows": "pass",
             "decays": "pass", "no_gravity": "pass", "not_computed": "not comparable"}
 
-VOID = {"meta", "img", "br", "hr", "link", "input"}
+VOID = {"meta", "img", "br", "hr", "link", "input", "col", "wbr"}
 
 
 class StrictHTML(HTMLParser):
@@ -226,6 +228,7 @@ def test_the_index_is_drawn_from_the_verdicts_files(run, tmp_path):
     (copy / "linear_oscillator" / "verdicts.json").unlink()
     index = write_index(copy, [copy / "linear_oscillator"])
     assert index_verdicts(index) == [] and "no readable verdicts.json" in index.read_text()
+    assert "Errno" not in index.read_text() and "report was never written" in index.read_text()
 
 
 def test_diff_compares_the_verdicts_when_both_folders_have_them(run, tmp_path, capsys):
@@ -247,3 +250,98 @@ def test_diff_compares_the_verdicts_when_both_folders_have_them(run, tmp_path, c
     path.write_text(json.dumps(data))
     assert main(["diff", str(out), str(baseline), "--report", str(tmp_path / "gone.md")]) == 2
     assert "no verdict in the baseline" in capsys.readouterr().out
+
+
+def test_index_claim_table_leads_with_the_verdict_and_sorts_and_filters_without_a_network(run):
+    out = _reported(run)
+    index = out / "index.html"
+    headers = table_headers(index, "verdicts")
+    assert headers[:3] == ["study", "claim", "verdict"]
+    rows = index_verdicts(index)
+    assert {r.cells[2] for r in rows} == set(EXPECTED.values())  # the third cell is the verdict the row states
+    text = index.read_text()
+    assert 'id="claim-filter"' in text and 'id="verdict-filter"' in text
+    assert [f'<option value="{v}">' in text for v in ("pass", "fail", "not comparable")] == [True] * 3
+    scripts = re.findall(r"<script([^>]*)>(.*?)</script>", text, re.S)
+    assert len(scripts) == 1 and scripts[0][0] == ""  # inline, no src: nothing is loaded from a CDN
+    assert "addEventListener(\"click\"" in scripts[0][1] and "data-verdict" in scripts[0][1]
+    assert "http" not in text.replace("http-equiv", "")  # no link off the machine at all
+    # the table cannot be wider than the page: a fixed layout whose column widths add up to 100 %
+    assert 'class="claims sortable"' in text and "table.claims { width: 100%; table-layout: fixed; }" in text
+    table = text[text.index('id="verdicts"'):]
+    widths = [float(w) for w in re.findall(r'<col style="width:([\d.]+)%">', table[:table.index("</colgroup>")])]
+    assert len(widths) == len(headers) and sum(widths) == pytest.approx(100, abs=0.5)
+    # the study report's table leads with claim and verdict too, and a wide case table scrolls in its box
+    report = out / "linear_oscillator" / "report.html"
+    assert table_headers(report, "verdicts")[:2] == ["claim", "verdict"]
+    assert ".wide { overflow-x: auto;" in report.read_text()
+    assert report.read_text().count('<div class="wide">') >= 3  # verdicts, cases, parameters, provenance
+
+
+def test_counts_read_as_english_and_missing_files_as_a_sentence(run, tmp_path, capsys):
+    out, ref = run
+    one = tmp_path / "reference"
+    one.mkdir()
+    (one / "claims.yaml").write_text("study: linear_oscillator\nsource: a test\nclaims:\n"
+                                     "  - {id: lost_curve, type: series, source: a figure, file: curves/lost.csv, "
+                                     "x: time, y: theta, atol: 1.0e-3}\n")
+    copy = tmp_path / "results"
+    shutil.copytree(out, copy)
+    capsys.readouterr()
+    assert main(["report", str(copy), "--reference", str(one)]) == 0
+    assert "(1 study, 1 claim: 0 pass, 0 fail, 1 not comparable)" in capsys.readouterr().out
+    page = (copy / "linear_oscillator" / "report.html").read_text()
+    assert "<p>1 claim from <code>claims.yaml</code>" in page and "3 of 3 cases ok" in page
+    assert "1 study in" in (copy / "index.html").read_text()
+    [row] = index_verdicts(copy / "linear_oscillator" / "report.html")
+    assert row.verdict == "not comparable"
+    assert row.cells[-1] == "the reference series file curves/lost.csv is not in the reference folder"
+    assert "Errno" not in page and str(one) not in page
+
+
+def test_claim_words_print_no_dimensionless_unit_and_no_empty_parentheses():
+    from runner.reference.claim_results import claim_statement, fmt_value
+    from runner.reference.claims_file import ScalarClaim
+    from runner.compare.verdict import Verdict
+    from runner.reference.verdicts_file import ClaimVerdict
+    from runner.report import disagreement
+    from runner.wording import counted
+
+    claim = ScalarClaim(id="one_term", type="scalar", source="thesis Ch. 3.1", quantity="rel_error_max", value=0,
+                        unit="1", atol=0.01)
+    assert claim_statement(claim) == "rel_error_max = 0 (atol 0.01)"  # not "= 0 1"
+    assert fmt_value(0.0179466, "1") == "0.0179466" and fmt_value(2.5, "s") == "2.5 s"
+    word = ClaimVerdict("bends", "qualitative", "thesis Fig. 4.4A", "bend: softening", Verdict.FAIL, "hardening")
+    assert disagreement(word) == ("thesis Fig. 4.4A says bend: softening; the computed physics gives hardening. "
+                                  "Why: the claims file records no explanation yet; the cause is not known")
+    assert [counted(n, "claim") for n in (0, 1, 2)] == ["0 claims", "1 claim", "2 claims"]
+    assert [counted(n, "study") for n in (1, 26)] == ["1 study", "26 studies"]
+
+
+def test_report_junit_names_every_study_and_claim_and_json_states_the_verdicts(run, tmp_path, capsys):
+    out, ref = run
+    copy = tmp_path / "results"
+    shutil.copytree(out, copy)
+    (tmp_path / "plain.yaml").write_text(STUDY.replace("name: linear_oscillator", "name: no_claims")
+                                         .replace("reference: claims.yaml\n", "").split("sweep:")[0])
+    assert main(["run", str(tmp_path / "plain.yaml"), "--out", str(copy), "-q", "--workers", "1", "--no-report"]) == 0
+    xml = tmp_path / "ci" / "report.xml"
+    capsys.readouterr()
+    assert main(["report", str(copy), "--reference", str(ref), "--junit", str(xml), "--format", "json"]) == 0
+    data = json.loads(capsys.readouterr().out, parse_constant=lambda c: pytest.fail(f"{c} is not JSON"))
+    assert [s["study"] for s in data["studies"]] == ["linear_oscillator", "no_claims"]
+    assert {c["claim"]: c["verdict"] for c in data["studies"][0]["claims"]} == EXPECTED
+    assert data["totals"] == {"pass": 5, "fail": 1, "not comparable": 1}
+    root = ET.parse(xml).getroot()
+    cases = {(c.get("classname"), c.get("name")): c for c in root.iter("testcase")}
+    assert {k[0] for k in cases} == {"linear_oscillator", "no_claims"}
+    assert {n for s, n in cases if s == "linear_oscillator"} == set(EXPECTED)
+    outcome = {"pass": None, "fail": "failure", "not comparable": "skipped"}
+    for claim, verdict in EXPECTED.items():
+        children = [c.tag for c in cases[("linear_oscillator", claim)]]
+        assert children == ([outcome[verdict]] if outcome[verdict] else []), claim
+    failure = cases[("linear_oscillator", "thesis_period")].find("failure")
+    # the undamped period is pi: the claimed 2.5 s is off by pi - 2.5 = 0.642 s
+    assert failure.get("message").startswith(f"fail: worst deviation {math.pi - 2.5:.3g} s;")
+    assert cases[("no_claims", "no reference claims")].find("skipped") is not None
+    assert (root.get("tests"), root.get("failures")) == (str(len(cases)), "1")
