@@ -6,8 +6,8 @@
 
 Reports only read results (manifests, case files, provenance, plots) and the claims
 files under results/reference/; they write report.html, verdicts.json, index.html and
-their own figures (plots/claim-*.png). The index is built from the verdicts.json files.
-See docs/reports.md.
+their own figures (plots/claim-*.png). The index is built from the verdicts.json files;
+``runner.report.ci`` turns the verdicts into JUnit XML and JSON for CI. See docs/reports.md.
 """
 
 from __future__ import annotations
