@@ -15,8 +15,8 @@ import pandas as pd
 import pyarrow.parquet as pq
 import pytest
 
-from runner.regression import baseline as bl
 from runner.cli import main
+from runner.regression import baseline as bl
 from runner.store import StudyStore
 
 T = np.linspace(0.0, 5.0, 501)

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from html_tables import index_studies, index_verdicts, table_headers
+
 from runner.cli import main
 from runner.report import write_index
 
@@ -262,7 +262,7 @@ def test_index_claim_table_leads_with_the_verdict_and_sorts_and_filters_without_
     text = index.read_text()
     assert 'id="claim-filter"' in text and 'id="verdict-filter"' in text
     assert [f'<option value="{v}">' in text for v in ("pass", "fail", "not comparable")] == [True] * 3
-    scripts = re.findall(r"<script([^>]*)>(.*?)</script>", text, re.S)
+    scripts = re.findall(r"<script([^>]*)>(.*?)</script>", text, re.DOTALL)
     assert len(scripts) == 1 and scripts[0][0] == ""  # inline, no src: nothing is loaded from a CDN
     assert "addEventListener(\"click\"" in scripts[0][1] and "data-verdict" in scripts[0][1]
     assert "http" not in text.replace("http-equiv", "")  # no link off the machine at all
@@ -279,7 +279,7 @@ def test_index_claim_table_leads_with_the_verdict_and_sorts_and_filters_without_
 
 
 def test_counts_read_as_english_and_missing_files_as_a_sentence(run, tmp_path, capsys):
-    out, ref = run
+    out, _ = run
     one = tmp_path / "reference"
     one.mkdir()
     (one / "claims.yaml").write_text("study: linear_oscillator\nsource: a test\nclaims:\n"
@@ -300,9 +300,9 @@ def test_counts_read_as_english_and_missing_files_as_a_sentence(run, tmp_path, c
 
 
 def test_claim_words_print_no_dimensionless_unit_and_no_empty_parentheses():
+    from runner.compare.verdict import Verdict
     from runner.reference.claim_results import claim_statement, fmt_value
     from runner.reference.claims_file import ScalarClaim
-    from runner.compare.verdict import Verdict
     from runner.reference.verdicts_file import ClaimVerdict
     from runner.report import disagreement
     from runner.wording import counted

@@ -42,7 +42,12 @@ def register(sub) -> None:
 def handle(args) -> int:
     import sys
 
-    from ..regression.diff_report import format_table, print_json, write_diff_junit, write_diff_report
+    from ..regression.diff_report import (
+        diff_json_text,
+        format_table,
+        write_diff_junit,
+        write_diff_report,
+    )
     from ..regression.results_diff import DiffTolerances, diff_results
 
     for name in ("atol", "rtol", "xtol"):
@@ -58,7 +63,7 @@ def handle(args) -> int:
     # with --format json, stdout holds the JSON only; where the files went is said on stderr
     say = sys.stderr if args.format == "json" else sys.stdout
     if args.format == "json":
-        print(print_json(diff))
+        print(diff_json_text(diff))
     else:
         table = format_table(diff.differences())
         if table:

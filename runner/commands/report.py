@@ -29,7 +29,13 @@ def handle(args) -> int:
     import json
     import sys
 
-    from ..report import REPORT_NAME, Reports, study_folders, write_reports, write_study_report
+    from ..report import (
+        REPORT_NAME,
+        Reports,
+        study_folders,
+        write_reports,
+        write_study_report,
+    )
     from ..report.ci import reports_json, write_report_junit
 
     folder: Path = args.folder

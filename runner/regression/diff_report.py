@@ -70,7 +70,7 @@ def diff_json(diff: ResultsDiff) -> dict[str, Any]:
     }
 
 
-def print_json(diff: ResultsDiff) -> str:
+def diff_json_text(diff: ResultsDiff) -> str:
     return json.dumps(diff_json(diff), indent=2, allow_nan=False)
 
 

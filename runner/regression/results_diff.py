@@ -177,9 +177,9 @@ def worst_of(columns: list[tuple[str, str, Any]]) -> dict | None:
     def rank(item: tuple[str, str, Any]) -> tuple[bool, float]:
         col = item[2]
         value = col.worst_deviation
-        return col.verdict is Verdict.FAIL, (value if value == value else -math.inf)
+        return col.verdict is Verdict.FAIL, (-math.inf if math.isnan(value) else value)
 
-    numbered = [c for c in columns if c[2].worst_deviation == c[2].worst_deviation or c[2].verdict is Verdict.FAIL]
+    numbered = [c for c in columns if not math.isnan(c[2].worst_deviation) or c[2].verdict is Verdict.FAIL]
     if not numbered:
         return None
     study, where, col = max(numbered, key=rank)
