@@ -32,11 +32,11 @@ def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *
     failed cases give a warning (their errors are in ``cjoint.load(s.folder)["error"]``);
     an interrupted run keeps the finished cases and raises KeyboardInterrupt.
     """
-    from runner.claims import claims_of_study
-    from runner.execute import RunOptions
+    from runner.execution import RunOptions
     from runner.paths import REFERENCE_DIR
+    from runner.preflight import load_checked_studies
     from runner.run import run_study
-    from runner.study import Problem, StudyError, load_studies
+    from runner.study import Problem, StudyError
 
     path = Path(path)
     if path.is_dir():
@@ -44,11 +44,10 @@ def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *
     if workers is not None and workers < 1:
         raise ValueError("workers must be >= 1")
     values = {**dict(overrides or {}), **{key.replace("__", "."): value for key, value in dotted.items()}}
-    studies = load_studies([path], dict(_override(key, value) for key, value in values.items()))
-    study = studies[0]
     reference = Path(reference_dir) if reference_dir is not None else REFERENCE_DIR
-    if study.spec.reference:  # a broken claims file stops the run before anything is written, as in the CLI
-        claims_of_study(study.name, study.spec.reference, reference)
+    # the checks of `cjoint run`: a bad study, backend or claims file stops the run before anything is written
+    study = load_checked_studies([path], dict(_override(key, value) for key, value in values.items()), backend,
+                                 reference)[0]
     opts = RunOptions(executor=executor, workers=workers or os.cpu_count(), scheduler=scheduler, force=force,
                       backend=backend, progress=progress)
     summary = run_study(study, Path(out), opts)

@@ -108,10 +108,5 @@ def test_study_report_shows_every_verdict_at_1280(pages, page):
     assert _check_verdicts_visible(page, *pages[page]) > 0, f"{page}: no coloured verdict above the fold"
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="issue 16: the index's claim table puts verdict 7th of 10 columns; with claims of real "
-                          "length the table is wider than 1280 px and the verdict column is scrolled off inside "
-                          "its .wide box (runner/report/index.py write_index, runner/report/study.py "
-                          "VERDICT_HEADERS/verdict_rows)")
 def test_index_shows_every_verdict_at_1280(pages):
     _check_verdicts_visible("index.html", *pages["index.html"])
