@@ -53,8 +53,12 @@ def _check_registrations(xml_bytes: bytes) -> None:
 #   exact counterpart of the loader's stray Py_DECREF (without it the second instance frees the
 #   module dict and crashes the host; a reference held in a list is not enough, the cyclic
 #   garbage collector then sees more internal references than the count and crashes);
-# - makes the class once, at the import, and binds nothing on a re-execution but two modules,
+# - makes the class once, at the import, and binds nothing on a re-execution but a module,
 #   so the loader finds no class and leaks no MRO;
+# - imports the slave defensively: without numpy (or anything else the slave needs) in the
+#   host's Python the class is a stand-in whose construction raises the reason, so
+#   fmi2Instantiate returns NULL and logs it (pythonfmu's "[initialize] PyObject_Call") instead
+#   of a bare import error;
 # - answers the loader's lookup of the empty name with the class (a module __getattr__, PEP 562).
 # The sys.path string that the loader leaks per instance is given back by the slave
 # (fmu_src/fmu/slave.py, _adopt_path_entry).
@@ -65,13 +69,31 @@ see the comment above _ENTRY_SCRIPT in fmu_src/build/python_fmu.py.
 """
 import ctypes as _ctypes
 
-from {package}.fmu import slave as _slave
-
 _ctypes.pythonapi.Py_IncRef(_ctypes.py_object(globals()))
 if "CompliantJointPy" not in globals():  # the first execution: the import
+    try:
+        from {package}.fmu import slave as _slave
+    except Exception as _exc:  # numpy (or another need of the slave) missing in the host's Python
+        import sys as _sys
 
-    class CompliantJointPy(_slave.JointSlave):
-        """The joint slave under the FMU's model identifier."""
+        _MISSING = (
+            f"CompliantJointPy cannot start: {{_exc!r}} in the host's Python {{_sys.version.split()[0]}} "
+            f"({{_sys.executable or 'embedded'}}). The FMU runs its model on numpy in the host's own "
+            "Python: install numpy there (pip install numpy) or put a numpy of that Python version on "
+            "PYTHONPATH."
+        )
+        del _exc
+
+        class CompliantJointPy:
+            """Stands in for the slave when its imports failed: instantiation fails with the reason."""
+
+            def __init__(self, **kwargs):
+                print(_MISSING, file=_sys.stderr, flush=True)  # hosts that log nothing still show it
+                raise ImportError(_MISSING)
+    else:
+
+        class CompliantJointPy(_slave.JointSlave):
+            """The joint slave under the FMU's model identifier."""
 
     def __getattr__(name):
         """The loader asks for "" when a re-execution bound no class: the slave class."""

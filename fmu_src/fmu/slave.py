@@ -14,13 +14,22 @@ again at fmi2Reset / fmi2FreeInstance: a double release that corrupts the host's
 (it crashed the test process in a later garbage collection). The wrapper logs the
 reason, then hands pythonfmu the three references it is about to drop, so that the
 later release is the real one and reset and free work after an error.
+
+Also for pythonfmu 0.7's binary: ``_guard_exit_order`` stops the use-after-free that its
+library commits at process exit (see there), which aborted about one host process in 200.
+The reason of every recoverable error is logged with the category ``RECOVERABLE``, so that
+a guard binary in front of pythonfmu's (``fmu_src/fmu/pyfmu_guard.c``) can report fmi2Error
+instead of pythonfmu's fmi2Fatal.
 """
 
 from __future__ import annotations
 
 import ctypes
 import functools
+import math
+import os
 import sys
+from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
@@ -66,6 +75,60 @@ def _adopt_path_entry(resources: str | None) -> None:
         _KEPT_PATHS[resources] = fresh
 
 
+#: The pythonfmu libraries (by real path) whose exit order this process has fixed.
+_EXIT_GUARDED: dict[str, ctypes.CDLL] = {}
+
+
+def _guard_exit_order(resources: str | None) -> None:
+    """Make pythonfmu 0.7's library release its interpreter state before its static destructors run.
+
+    The library keeps its interpreter state in a static ``std::shared_ptr<PyState> pyState``
+    and also resets it (``pyState = nullptr``) in an ``__attribute__((destructor))`` function.
+    At process exit the C++ static destructors (``__cxa_atexit``, run by ``exit``) destroy the
+    shared pointer first; the ELF destructor, run later by ``_dl_fini``, then assigns to the
+    destroyed pointer and decrements the use count inside the control block already freed
+    (valgrind: "Invalid read of size 4 in finalizePythonInterpreter ... inside a block of
+    size 128 free'd"). That write into the heap aborts a small fraction of host processes
+    ("free(): invalid pointer", SIGABRT), whatever the host. The library is never unloaded
+    (its GNU_UNIQUE symbols make it RTLD_NODELETE), so the order is that of every exit.
+
+    The remedy keeps the library's own shutdown and only reorders it: register the library's
+    exported ``finalizePythonInterpreter`` with ``__cxa_atexit`` *after* the library has
+    registered its static destructors, so that it runs before them (exit handlers run last
+    in, first out) and leaves an empty pointer for both later steps. In a Python host the
+    interpreter has finalised by then and the library's worker thread has long exited; in a
+    C/C++ host the call is the library's usual finalisation (its worker thread runs
+    Py_Finalize), only earlier. Linux only: on Windows DllMain runs before the CRT's static
+    destructors, in the right order. Any surprise (no such library loaded, no such symbol)
+    leaves things as they are.
+    """
+    if not sys.platform.startswith("linux") or not resources:
+        return
+    binaries = Path(resources).parent / "binaries" / "linux64"
+    try:
+        candidates = sorted(binaries.glob("*.so"))
+    except OSError:
+        return
+    for path in candidates:
+        real = os.path.realpath(path)
+        if real in _EXIT_GUARDED:
+            continue
+        try:  # only a library already loaded; RTLD_NODELETE: it can never be unloaded under the handler
+            lib = ctypes.CDLL(real, mode=os.RTLD_NOLOAD | os.RTLD_NODELETE | os.RTLD_LAZY)
+            finalize = ctypes.cast(lib.finalizePythonInterpreter, ctypes.c_void_p)
+            cxa_atexit = ctypes.CDLL(None).__cxa_atexit
+        except (OSError, AttributeError):
+            continue
+        cxa_atexit.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
+        cxa_atexit.restype = ctypes.c_int
+        if cxa_atexit(finalize, None, None) == 0:
+            _EXIT_GUARDED[real] = lib
+
+
+#: Log category of the reason of an error that leaves the instance usable (reset, or a stored
+#: state, recovers it): a guard binary in front of pythonfmu's maps its fmi2Fatal to fmi2Error.
+RECOVERABLE = "logStatusError"
+
 #: The methods of the slave that pythonfmu 0.7's C++ calls on the instance.
 _FMI_METHODS = ("setup_experiment", "enter_initialization_mode", "exit_initialization_mode", "do_step",
                 "terminate", "get_real", "get_integer", "get_boolean", "get_string", "set_real", "set_integer",
@@ -82,7 +145,7 @@ def _fails_safely(method: Callable) -> Callable:
         except Exception as exc:
             reason = f"invalid parameter: {exc}" if isinstance(exc, ModelParameterError) else \
                 f"{method.__name__}: {exc}"
-            self.log(reason, Fmi2Status.error)
+            self.log(reason, Fmi2Status.error, RECOVERABLE)
             for obj in (self, self.log_queue, type(self)):  # what cleanPyObject is about to release
                 ctypes.pythonapi.Py_IncRef(ctypes.py_object(obj))
             raise
@@ -99,6 +162,8 @@ class JointSlave(Fmi2Slave):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         _adopt_path_entry(self.resources)
+        _guard_exit_order(self.resources)
+        self._discarded: float | None = None  # the start time of a discarded step
         self._values: dict[str, float | int] = dict(defaults())
         self._time = 0.0
         self._state = np.array([self._values["initial_angle"], self._values["initial_velocity"]], dtype=float)
@@ -135,15 +200,31 @@ class JointSlave(Fmi2Slave):
     def exit_initialization_mode(self) -> None:
         self._model = JointOnPlate.from_values(self._values)  # ModelParameterError names the parameter
         self._state = np.array([self._values["initial_angle"], self._values["initial_velocity"]], dtype=float)
-        self._cached = None
+        self._cached, self._discarded = None, None
 
     def do_step(self, current_time: float, step_size: float) -> bool:
+        """One communication step from the FMU's own time; False (fmi2Discard) if the state blows up.
+
+        Refused (an error, the state untouched): before initialisation, a step size that is not
+        a positive finite number, a communication point that is not the FMU's time, and any step
+        after a discarded one until fmi2SetFMUstate or fmi2Reset (the FMU does not carry on from
+        the state before the failed step as if it had been taken).
+        """
         model = self._model
         if model is None:
             raise RuntimeError("fmi2DoStep before a successful initialisation")
+        if self._discarded is not None:
+            raise RuntimeError(f"fmi2DoStep after the step from t = {self._discarded!r} s was discarded: "
+                               "restore a state (fmi2SetFMUstate) or reset the FMU (fmi2Reset)")
+        if not (math.isfinite(step_size) and step_size > 0.0):
+            raise ValueError(f"communicationStepSize must be > 0 s, got {step_size!r}")
+        if not math.isclose(current_time, self._time, rel_tol=1e-12, abs_tol=1e-12):
+            raise ValueError(f"currentCommunicationPoint {current_time!r} s is not the FMU's time {self._time!r} s")
         y = model.advance(current_time, self._state, current_time + step_size, self._inputs())
         if not np.all(np.isfinite(y)):
-            self.log(f"state became non-finite in the step from t = {current_time!r} s", Fmi2Status.error)
+            self._discarded = current_time
+            self.log(f"state became non-finite in the step from t = {current_time!r} s: step discarded, "
+                     "the FMU stays at that time", Fmi2Status.discard)
             return False
         self._state, self._time, self._cached = y, current_time + step_size, None
         return True
@@ -171,7 +252,7 @@ class JointSlave(Fmi2Slave):
     # -- FMU state: exact round trip --------------------------------------------------
     def _get_fmu_state(self) -> dict[str, Any]:
         return {"values": dict(self._values), "time": self._time, "state": [float(s) for s in self._state],
-                "initialized": self._model is not None}
+                "initialized": self._model is not None, "discarded": self._discarded}
 
     @staticmethod
     def _fmu_state_from_bytes(state: bytes) -> dict[str, Any]:
@@ -189,7 +270,7 @@ class JointSlave(Fmi2Slave):
         self._time = float(state["time"])
         self._state = np.array(state["state"], dtype=float)
         self._model = JointOnPlate.from_values(self._values) if state["initialized"] else None
-        self._cached = None
+        self._cached, self._discarded = None, state.get("discarded")
 
 
 for _name in _FMI_METHODS:
