@@ -11,15 +11,13 @@ from pathlib import Path
 from .c_fmu import build_c_fmu, c_model_description
 from .common import FmuBuildError, find_c_compiler, package_version, slave_module_name, source_hash
 from .python_fmu import build_py_fmu, py_model_description
-from .ssp import build_ssp
 
-__all__ = ["FmuBuildError", "build_c_fmu", "build_fmus", "build_py_fmu", "build_ssp", "c_model_description", "find_c_compiler",
+__all__ = ["FmuBuildError", "build_c_fmu", "build_fmus", "build_py_fmu", "c_model_description", "find_c_compiler",
            "package_version", "py_model_description", "slave_module_name", "source_hash"]
 
 
 def build_fmus(out_dir: Path, c_compiler: str | None = None) -> dict[str, Path]:
-    """Build both FMUs and the SEA package into ``out_dir``; {"py": path, "c": path, "ssp": path}.
-    Without a C compiler only "py" (the SSP is made of C-FMU instances)."""
+    """Build both FMUs into ``out_dir``; {"py": path, "c": path}. Without a C compiler only "py"."""
     out = {"py": build_py_fmu(out_dir)}
     cc = find_c_compiler(c_compiler)
     if cc is None:
@@ -27,5 +25,7 @@ def build_fmus(out_dir: Path, c_compiler: str | None = None) -> dict[str, Path]:
               file=sys.stderr)
     else:
         out["c"] = build_c_fmu(out_dir, cc)
-        out["ssp"] = build_ssp(out_dir, out["c"])  # the SEA of two C-FMU instances
+        from .ssp import build_ssp  # SeriesElasticJoint.ssp: the SEA as two instances of the C FMU
+
+        out["ssp"] = build_ssp(out_dir, out["c"])
     return out
