@@ -152,3 +152,8 @@ def test_ecos_runs_the_package_like_libcosim_and_near_the_native_sea(package, na
 @pytest.fixture(scope="module")
 def fmus_c(tmp_path_factory):
     return built_fmus(tmp_path_factory)["c"]
+
+
+def test_the_package_is_reproducible(package, fmus_c, tmp_path):
+    again = ssp.build_ssp(tmp_path, fmus_c)
+    assert again.name == package.name and again.read_bytes() == package.read_bytes()

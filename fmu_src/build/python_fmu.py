@@ -1,10 +1,19 @@
-"""The pythonfmu FMU: pythonfmu's own builder, then repacked with the generated model description."""
+"""The pythonfmu FMU: pythonfmu's own builder, then repacked with the generated model description.
+
+On Linux, with a C compiler, ``binaries/linux64/CompliantJointPy.so`` becomes the guard of
+``fmu_src/fmu/pyfmu_guard.c`` and pythonfmu's library moves beside it as ``GUARDED_LIBRARY``
+(the guard loads libpython when the host has not, refuses calls on a NULL instance, returns
+fmi2Error for recoverable errors and logs failures whatever loggingOn says). Without a
+compiler the FMU keeps pythonfmu's binary as it is, and the build says so.
+"""
 
 from __future__ import annotations
 
 import importlib
 import shutil
+import subprocess
 import sys
+import sysconfig
 import tempfile
 import xml.etree.ElementTree as ET
 import zipfile
@@ -12,7 +21,11 @@ from pathlib import Path
 
 from fmu_src.fmu import interface
 
-from .common import PY_FILES, PY_MODEL_DIR, FmuBuildError, package_version, slave_module_name, write_zip
+from .common import (CFLAGS, FMU_SRC, PY_FILES, PY_MODEL_DIR, FmuBuildError, find_c_compiler, fmi_headers,
+                     package_version, slave_module_name, write_zip)
+
+GUARD_SOURCE = FMU_SRC / "fmu" / "pyfmu_guard.c"
+GUARDED_LIBRARY = "pythonfmu_CompliantJointPy.so"
 
 
 def py_model_description(pythonfmu_version: str) -> bytes:
@@ -103,7 +116,35 @@ if "CompliantJointPy" not in globals():  # the first execution: the import
 '''
 
 
-def build_py_fmu(out_dir: Path) -> Path:
+def _libpython() -> tuple[str, str]:
+    """(soname, path) of this Python's shared libpython, ("", "") for a static one."""
+    soname = sysconfig.get_config_var("INSTSONAME") or ""
+    if not soname.startswith("libpython") or ".so" not in soname:
+        return "", ""
+    return soname, str(Path(sysconfig.get_config_var("LIBDIR") or "") / soname)
+
+
+def guard_binary(c_compiler: str | None = None) -> bytes | None:
+    """The guard's linux64 binary, or None (not Linux, or no C compiler: the build says which)."""
+    if not sys.platform.startswith("linux"):
+        return None
+    cc = find_c_compiler(c_compiler)
+    if cc is None:
+        print("no C compiler found: CompliantJointPy.fmu keeps pythonfmu's bare linux64 binary (no guard: a "
+              "C/C++ host needs libpython preloaded, errors are fmi2Fatal)", file=sys.stderr)
+        return None
+    soname, path = _libpython()
+    with tempfile.TemporaryDirectory(prefix="cjoint_pyguard_") as tmp:
+        out = Path(tmp) / "CompliantJointPy.so"
+        cmd = [cc, *CFLAGS, f"-I{fmi_headers()}", f'-DPYFMU_INNER="{GUARDED_LIBRARY}"',
+               f'-DPYFMU_LIBPYTHON="{soname}"', f'-DPYFMU_LIBPYTHON_PATH="{path}"', str(GUARD_SOURCE), "-o", str(out)]
+        proc = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp)
+        if proc.returncode != 0:
+            raise FmuBuildError(f"C compiler failed on the pythonfmu guard ({' '.join(cmd)}):\n{proc.stderr}")
+        return out.read_bytes()
+
+
+def build_py_fmu(out_dir: Path, c_compiler: str | None = None) -> Path:
     """Build CompliantJointPy.fmu with pythonfmu and repack it (see module docstring)."""
     from pythonfmu import FmuBuilder, __version__ as pythonfmu_version
 
@@ -136,6 +177,10 @@ def build_py_fmu(out_dir: Path) -> Path:
             entries = {n: zf.read(n) for n in zf.namelist() if not n.endswith("/") and "__pycache__" not in n}
     _check_registrations(entries["modelDescription.xml"])
     entries["modelDescription.xml"] = py_model_description(pythonfmu_version)
+    guard = guard_binary(c_compiler)
+    if guard is not None:
+        entries[f"binaries/linux64/{GUARDED_LIBRARY}"] = entries.pop("binaries/linux64/CompliantJointPy.so")
+        entries["binaries/linux64/CompliantJointPy.so"] = guard
     dest = out_dir / "CompliantJointPy.fmu"
     write_zip(dest, entries)
     return dest
