@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from fmu_support import built_fmus, run, start_values
-from runner.backends.fmu import FMI_ERROR, FMI_FATAL, FmuCallError, load_fmu
+from runner.backends.fmu import FMI_ERROR, FmuCallError, load_fmu
 
 H = 1e-3
 FORCED = dict(forcing_amplitude=0.02, forcing_frequency=30.0, torque_law=1, initial_angle=0.2)
@@ -116,12 +116,12 @@ def test_c_fmu_rejects_bad_parameters_with_fmi2error_and_a_reason(fmus, bad, rea
 
 @pytest.mark.parametrize("bad, reason", BAD[:3])
 def test_pythonfmu_fmu_rejects_bad_parameters_with_a_reason(fmus, bad, reason):
-    """pythonfmu 0.7 turns any Python exception into fmi2Fatal (not fmi2Error) and forwards
-    messages only with loggingOn (FmuInstance's default): see docs/fmu.md."""
+    """pythonfmu 0.7 turns any Python exception into fmi2Fatal; the FMU's guard binary reports the
+    slave's recoverable errors as fmi2Error (the reset below recovers): see docs/fmu.md."""
     inst = load_fmu(fmus["py"]).instantiate("bad")
     with pytest.raises(FmuCallError) as info:
         inst.initialize(start_values(**bad))
-    assert info.value.function == "exitInitializationMode" and info.value.status == FMI_FATAL
+    assert info.value.function == "exitInitializationMode" and info.value.status == FMI_ERROR
     assert any(reason in m for m in info.value.messages), info.value.messages
     with pytest.raises(FmuCallError) as step:  # stepping a failed instance is refused, not a crash
         inst.step(0.0, H)

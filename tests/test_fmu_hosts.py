@@ -145,19 +145,20 @@ def _libpython() -> Path:
     return lib
 
 
-def test_pythonfmu_fmu_in_the_ecos_cli_needs_libpython_preloaded(fmus, reference, tmp_path):
-    """docs/fmu.md: in a C/C++ host the pythonfmu FMU needs libpython preloaded and a Python with numpy."""
+def test_pythonfmu_fmu_in_the_ecos_cli_runs_with_or_without_libpython_preloaded(fmus, reference, tmp_path):
+    """pythonfmu's binary does not link libpython; the FMU's guard binary opens the building
+    Python's libpython when the host has none loaded, so a C/C++ host needs no LD_PRELOAD (it
+    still needs numpy importable in that Python: PYTHONPATH here)."""
     exe = _ecos()
     ssp = write_ssp(tmp_path / "joint_case", fmus["py"], CASE)
-    bare = {k: v for k, v in os.environ.items() if k not in ("LD_PRELOAD", "PYTHONPATH")}
-    without = ecos_simulate(exe, ssp, env=bare)
-    assert without.returncode != 0  # pythonfmu's binary does not link libpython: unresolved symbols
     import numpy
 
-    env = dict(bare, LD_PRELOAD=str(_libpython()), PYTHONPATH=str(Path(numpy.__file__).parents[1]))
-    proc = ecos_simulate(exe, ssp, env=env)
-    assert proc.returncode == 0, proc.stderr + proc.stdout
-    _check_against(reference, read_ecos_csv(tmp_path / "joint_case.csv"))
+    bare = {k: v for k, v in os.environ.items() if k not in ("LD_PRELOAD", "PYTHONPATH")}
+    bare["PYTHONPATH"] = str(Path(numpy.__file__).parents[1])
+    for env in (bare, dict(bare, LD_PRELOAD=str(_libpython()))):
+        proc = ecos_simulate(exe, ssp, env=env)
+        assert proc.returncode == 0, proc.stderr + proc.stdout
+        _check_against(reference, read_ecos_csv(tmp_path / "joint_case.csv"))
 
 
 # ---- libcosim (libcosimpy) -----------------------------------------------------------------

@@ -14,6 +14,7 @@ import os
 import shutil
 import subprocess
 import sys
+import zipfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -21,7 +22,7 @@ import numpy as np
 import pytest
 
 from fmu_support import built_fmus, run, start_values
-from runner.backends.fmu import FMI_ERROR, FMI_FATAL, FmuCallError, load_fmu
+from runner.backends.fmu import FMI_ERROR, FmuCallError, load_fmu
 
 HOSTS = Path(__file__).parent / "fmu_hosts"
 H = 1e-3
@@ -70,6 +71,64 @@ def test_libcosim_without_numpy_reports_the_failure_instead_of_a_slave(fmus, tmp
     assert "CompliantJointPy cannot start" in proc.stderr
 
 
+def _ecos_or_skip():
+    from test_fmu_hosts import _ecos
+
+    return _ecos()
+
+
+def _ecos_run(exe: Path, fmu: Path, cwd: Path, env: dict) -> subprocess.CompletedProcess:
+    cmd = [str(exe), "simulate", "--path", str(fmu), "--stopTime", "0.02", "--stepSize", "0.001", "--noParallel"]
+    return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=120)
+
+
+def test_the_ecos_cli_without_numpy_keeps_running_and_shows_why(fmus, tmp_path):
+    """ecos ignores a failed fmi2Instantiate and calls on with the NULL instance (pythonfmu's bare
+    binary then segfaults: exit code -11); the FMU's guard binary refuses each such call."""
+    exe = _ecos_or_skip()
+    env = {k: v for k, v in _no_numpy_env(tmp_path).items() if k != "LD_PRELOAD"}
+    proc = _ecos_run(exe, fmus["py"], tmp_path, env)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out[-2000:]
+    assert "CompliantJointPy cannot start: ModuleNotFoundError('import of numpy halted" in out
+    assert "on a NULL instance (did fmi2Instantiate fail?): refused" in out
+
+
+def test_a_c_host_that_cannot_load_libpython_gets_a_clear_message(fmus, tmp_path):
+    """The guard of an FMU whose libpython cannot be opened (here: one built to look for a
+    library that does not exist) fails fmi2Instantiate with the reason, in a C++ host (ecos)."""
+    exe = _ecos_or_skip()
+    from fmu_src.build.python_fmu import guard_binary
+
+    guard = guard_binary(libpython=("libpython-absent.so.1.0", "/nonexistent/libpython-absent.so.1.0"))
+    if guard is None:
+        pytest.skip("no guard binary on this platform or without a C compiler")
+    variant = tmp_path / "CompliantJointPy.fmu"
+    with zipfile.ZipFile(fmus["py"]) as src, zipfile.ZipFile(variant, "w") as dst:
+        for name in src.namelist():
+            dst.writestr(name, guard if name == "binaries/linux64/CompliantJointPy.so" else src.read(name))
+    env = {k: v for k, v in os.environ.items() if k not in ("LD_PRELOAD", "PYTHONPATH")}
+    proc = _ecos_run(exe, variant, tmp_path, env)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out[-2000:]
+    assert "CompliantJointPy needs libpython in the host process: none is loaded" in out
+    assert "libpython-absent.so.1.0" in out and "LD_PRELOAD=" in out
+
+
+def test_errors_are_logged_with_logging_off_and_are_recoverable(fmus):
+    """The guard forwards warnings and errors whatever loggingOn says (pythonfmu alone drops them)."""
+    inst = load_fmu(fmus["py"]).instantiate("quiet", logging_on=False)
+    with pytest.raises(FmuCallError) as info:
+        inst.initialize(start_values(inertia=-1.0))
+    assert info.value.status == FMI_ERROR
+    assert any("inertia must be > 0" in m for m in info.value.messages), info.value.messages
+    assert not any("Fatal py exception" in m for m in info.value.messages)  # the reason once, not its wrapper
+    inst.reset()
+    assert run(inst, start_values(), 3, H).shape == (4, 5)
+    assert not any(status == 0 for status, _, _ in inst.messages)  # and no debug chatter with logging off
+    inst.free()
+
+
 def _blow_up_values() -> dict:
     """A joint so stiff for its RK4 step that the state overflows within a few steps."""
     return start_values(poly_a=1e12, poly_y=1e20, internal_step=1e-3, initial_angle=0.5)
@@ -82,7 +141,7 @@ def test_a_non_positive_or_non_finite_step_is_refused_and_the_instance_stays_usa
     for h in (-H, 0.0, float("nan"), float("inf")):
         with pytest.raises(FmuCallError) as info:
             inst.step(0.0, h)
-        assert info.value.status in (FMI_ERROR, FMI_FATAL)
+        assert info.value.status == FMI_ERROR
         assert any("communicationStepSize must be > 0" in m for m in info.value.messages), info.value.messages
     with pytest.raises(FmuCallError) as info:  # a communication point that is not the FMU's time
         inst.step(0.5, H)
@@ -116,7 +175,7 @@ def test_after_a_discarded_step_the_fmu_does_not_carry_on_from_a_stale_state(fmu
     for t_next in (discarded_at, discarded_at + H):  # neither a retry nor the next step carries on
         with pytest.raises(FmuCallError) as info:
             inst.step(t_next, H)
-        assert info.value.status in (FMI_ERROR, FMI_FATAL)
+        assert info.value.status == FMI_ERROR
         assert any("was discarded" in m for m in info.value.messages), info.value.messages
     assert inst.get(["theta", "omega"]) == before
     slave.setFMUstate(state)  # a stored state recovers it ...

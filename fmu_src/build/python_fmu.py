@@ -124,8 +124,11 @@ def _libpython() -> tuple[str, str]:
     return soname, str(Path(sysconfig.get_config_var("LIBDIR") or "") / soname)
 
 
-def guard_binary(c_compiler: str | None = None) -> bytes | None:
-    """The guard's linux64 binary, or None (not Linux, or no C compiler: the build says which)."""
+def guard_binary(c_compiler: str | None = None, libpython: tuple[str, str] | None = None) -> bytes | None:
+    """The guard's linux64 binary, or None (not Linux, or no C compiler: the build says which).
+
+    ``libpython`` (soname, path) is the library it opens when the host has no Python loaded:
+    this Python's by default (tests give one that does not exist)."""
     if not sys.platform.startswith("linux"):
         return None
     cc = find_c_compiler(c_compiler)
@@ -133,7 +136,7 @@ def guard_binary(c_compiler: str | None = None) -> bytes | None:
         print("no C compiler found: CompliantJointPy.fmu keeps pythonfmu's bare linux64 binary (no guard: a "
               "C/C++ host needs libpython preloaded, errors are fmi2Fatal)", file=sys.stderr)
         return None
-    soname, path = _libpython()
+    soname, path = libpython or _libpython()
     with tempfile.TemporaryDirectory(prefix="cjoint_pyguard_") as tmp:
         out = Path(tmp) / "CompliantJointPy.so"
         cmd = [cc, *CFLAGS, f"-I{fmi_headers()}", f'-DPYFMU_INNER="{GUARDED_LIBRARY}"',

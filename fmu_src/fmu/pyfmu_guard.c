@@ -185,7 +185,9 @@ static int wanted(const Guard *g, fmi2Status status, fmi2String category) {
     return 0;
 }
 
-/* pythonfmu passes its message as the format with no arguments; it is forwarded as "%s". */
+/* pythonfmu passes its message as the format with no arguments: forwarded as the format when it
+ * holds no '%' (the same text for any host, also one that prints the format unformatted), else
+ * as "%s" with the message as the argument. */
 static void guard_logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
                          fmi2String message, ...) {
     Guard *g = (Guard *)env;
@@ -194,9 +196,12 @@ static void guard_logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Stat
     if (status == fmi2Fatal && g->recoverable && message &&
         strncmp(message, PYFMU_FATAL_PREFIX, strlen(PYFMU_FATAL_PREFIX)) == 0)
         return; /* the wrapper of the exception whose reason the slave has just logged */
-    if (wanted(g, status, category))
-        g->host.logger(g->host.componentEnvironment, name, status, category ? category : "logAll", "%s",
-                       message ? message : "");
+    if (!wanted(g, status, category)) return;
+    if (!message) message = "";
+    if (strchr(message, '%'))
+        g->host.logger(g->host.componentEnvironment, name, status, category ? category : "logAll", "%s", message);
+    else
+        g->host.logger(g->host.componentEnvironment, name, status, category ? category : "logAll", message);
 }
 
 static fmi2Status mapped(Guard *g, fmi2Status status) {
