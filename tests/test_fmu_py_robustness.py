@@ -211,7 +211,14 @@ def _check_exits(fmus, n: int) -> None:
 
 
 def test_host_processes_that_load_step_and_free_the_fmu_exit_cleanly(fmus):
-    _check_exits(fmus, 20)  # x 2 hosts: 40 processes
+    """A smoke test (8 processes): 40 took 26 s on the shared 2-core machine, over the 20 s a
+    default test may take; the 40- and 500-process runs are marked slow."""
+    _check_exits(fmus, 4)  # x 2 hosts
+
+
+@pytest.mark.slow
+def test_40_host_processes_exit_cleanly(fmus):
+    _check_exits(fmus, 20)  # x 2 hosts
 
 
 @pytest.mark.slow
