@@ -3,8 +3,8 @@
 Its variables are registered from ``interface.VARIABLES`` (so value references equal
 the interface's), its physics is ``JointOnPlate`` on the model core. Parameters are
 checked at initialisation: a bad one is logged with its reason and the call fails
-(pythonfmu 0.7 reports every Python exception as fmi2Fatal), which the host sees instead
-of a crash or a NaN trajectory. The FMU state (parameters, inputs, time, the two states)
+(pythonfmu 0.7 reports every Python exception as fmi2Fatal, the FMU's guard binary the
+recoverable ones as fmi2Error), which the host sees instead of a crash or a NaN trajectory. The FMU state (parameters, inputs, time, the two states)
 round-trips through JSON, whose float repr is exact, so a rollback replays bit-exactly.
 
 Every method that pythonfmu's C++ calls is wrapped by ``_fails_safely``: pythonfmu 0.7
