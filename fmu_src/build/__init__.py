@@ -32,4 +32,7 @@ def build_fmus(out_dir: Path, c_compiler: str | None = None, windows_compiler: s
     else:
         out["c"] = build_c_fmu(out_dir, cc, windows_compiler=windows_compiler)
         out["c3"] = build_c_fmu(out_dir, cc, fmi_version=3, windows_compiler=windows_compiler)
+        from .ssp import build_ssp  # SeriesElasticJoint.ssp: the SEA as two instances of the C FMU
+
+        out["ssp"] = build_ssp(out_dir, out["c"])
     return out

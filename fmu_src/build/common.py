@@ -77,7 +77,9 @@ def _python_sources() -> list[Path]:
 def source_hash() -> str:
     """SHA-256 over the interface and every source file that goes into either FMU."""
     h = hashlib.sha256(interface.interface_hash().encode())
-    for path in _python_sources() + [C_DIR / n for n in C_SOURCES + C_HEADERS] + sorted(Path(__file__).parent.glob("*.py")):
+    guard = [FMU_SRC / "fmu" / "pyfmu_guard.c"]  # the pythonfmu FMU's guard binary (python_fmu.GUARD_SOURCE)
+    builds = sorted(Path(__file__).parent.glob("*.py"))
+    for path in _python_sources() + [C_DIR / n for n in C_SOURCES + C_HEADERS] + guard + builds:
         h.update(path.name.encode())
         h.update(path.read_bytes())
     return h.hexdigest()
