@@ -9,7 +9,7 @@ from typing import Any
 import os
 
 from .execution import FAULT_ENV, CaseTask, Outcome, RunOptions, case_key, execute
-from .execution.records import MANIFEST_UNITS
+from .execution.records import MANIFEST_COLUMNS, MANIFEST_UNITS
 from .provenance import now, provenance
 from .store import StoredStudy, StudyStore
 from .study import Study
@@ -59,11 +59,27 @@ def _progress(total: int, enabled: bool, label: str):
     return progress, progress.add_task(label, total=total)
 
 
+def _say(message: str) -> None:
+    import sys
+
+    print(message, file=sys.stderr, flush=True)
+
+
 def run_study(study: Study, root: Path, opts: RunOptions) -> StudySummary:
+    """Run a study into ``root/<name>`` holding the folder's lock (a second run into it waits)."""
+    store = StudyStore(root, study.name)
+    lock = store.lock(on_wait=_say)
+    try:
+        return _run_locked(study, store, opts)
+    finally:
+        lock.release()
+
+
+def _run_locked(study: Study, store: StudyStore, opts: RunOptions) -> StudySummary:
     import time
 
     start_wall, started = time.perf_counter(), now()
-    store = StudyStore(root, study.name)
+    root = store.root
     store.prepare()
     tasks, params, units = build_tasks(study, root, opts.backend)
     progress, bar = _progress(len(tasks), opts.progress, study.name)
@@ -73,7 +89,8 @@ def run_study(study: Study, root: Path, opts: RunOptions) -> StudySummary:
     swept = list(study.points[0]) if study.points and study.points[0] else []
     meta = {"study": study.name, "kind": study.kind, "title": study.spec.title, "source": study.spec.source,
             "swept": swept, "points": study.points, "reference": study.spec.reference}
-    store.write_manifest(records, units, meta)
+    columns = [*MANIFEST_COLUMNS, *dict.fromkeys(k for p in params for k in p)]  # for a manifest without rows
+    store.write_manifest(records, units, meta, columns)
     plots: list[Path] = []
     if not outcome.interrupted:
         from .kinds import get_kind

@@ -8,13 +8,14 @@ Layout under the chosen results folder:
     <out>/<study name>/plots/*.png               figures drawn from the stored results
 
 Every file is written to a temporary name and renamed, so a killed run never leaves a
-half-written file under a final name. Paths are checked to stay inside the folder.
+half-written file under a final name (``runner.files``). Paths are checked to stay inside the
+folder, and its folders must not be symbolic links. A case file carries a digest of its content,
+checked before the case is reused. A run holds ``<out>/<study>/.cjoint.lock`` while it writes.
 """
 
 from __future__ import annotations
 
 import json
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
@@ -24,12 +25,25 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from .files import (LOCK_NAME, TMP_MARK, FolderLock, StoreError, atomic_write, atomic_write_bytes,
+                    remove_stale_temporaries, table_digest)
+
+__all__ = ["META_KEY", "RESERVED_NAMES", "TMP_MARK", "StoreError", "StoredStudy", "StudyStore", "atomic_write",
+           "atomic_write_bytes", "reserved_name_problem"]
+
 META_KEY = b"cjoint"
-TMP_MARK = ".tmp-"
+DIGEST_KEY = "digest"  # in a case file's metadata: ``table_digest`` of its columns
+#: names a study folder may not take: the results folder's own files (``cjoint run`` writes index.html,
+#: ``cjoint diff`` diff-report.md) and the project's committed folders under results/
+RESERVED_NAMES = ("index.html", "diff-report.md", "reference", "baseline", LOCK_NAME)
 
 
-class StoreError(RuntimeError):
-    """A result folder cannot be written or read as asked."""
+def reserved_name_problem(name: str) -> str | None:
+    """Why ``name`` cannot be a study folder (it would overwrite or be taken for the run's own files), or None."""
+    if name.lower() in RESERVED_NAMES:
+        return (f"study name {name!r} is reserved: the results folder holds a file or folder of that name "
+                f"(reserved: {', '.join(RESERVED_NAMES[:4])}); choose another name")
+    return None
 
 
 def _inside(root: Path, path: Path) -> Path:
@@ -39,10 +53,12 @@ def _inside(root: Path, path: Path) -> Path:
     return path
 
 
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    tmp = path.with_name(f".{path.name}{TMP_MARK}{os.getpid()}")
-    tmp.write_bytes(data)
-    os.replace(tmp, path)
+def _no_symlink(path: Path) -> Path:
+    """A study's folders are real folders: a symlink could send case files anywhere (or into another study)."""
+    if path.is_symlink():
+        raise StoreError(f"refusing to write into {path}: it is a symbolic link (results folders must be real "
+                         "folders; remove the link)")
+    return path
 
 
 def _atomic_parquet(table: pa.Table, path: Path) -> None:
@@ -50,10 +66,8 @@ def _atomic_parquet(table: pa.Table, path: Path) -> None:
 
     Dictionary encoding only for non-float columns: series of floats rarely repeat, and trying
     the dictionary first made a typical case file 18 % larger and its write 7 % slower."""
-    tmp = path.with_name(f".{path.name}{TMP_MARK}{os.getpid()}")
     dictionary = [f.name for f in table.schema if not pa.types.is_floating(f.type)]
-    pq.write_table(table, tmp, compression="zstd", use_dictionary=dictionary)
-    os.replace(tmp, path)
+    atomic_write(path, lambda tmp: pq.write_table(table, tmp, compression="zstd", use_dictionary=dictionary))
 
 
 def _column_table(columns: dict[str, np.ndarray], units: dict[str, str], meta: dict[str, Any]) -> pa.Table:
@@ -90,24 +104,57 @@ class StudyStore:
     def plots_dir(self) -> Path:
         return self.dir / "plots"
 
+    def check_layout(self) -> None:
+        """Refuse a reserved study name and symbolic links where the study's files go (before anything is written)."""
+        problem = reserved_name_problem(self.name)
+        if problem:
+            raise StoreError(problem)
+        for path in (self.dir, self.dir / "cases", self.plots_dir):
+            _no_symlink(path)
+            if path.exists() and not path.is_dir():
+                raise StoreError(f"refusing to write into {path}: it is a file, not a folder")
+        _inside(self.root, self.dir / "cases")
+
+    def lock(self, on_wait=None) -> FolderLock:
+        """Hold the study folder for this run (a second run into it waits, ``on_wait`` told why)."""
+        self.check_layout()
+        return FolderLock(self.dir).acquire(on_wait)
+
     def prepare(self) -> None:
+        """Create the study's folders and remove temporary files of runs that are gone.
+
+        Call with the folder's lock held (``lock``): then no other run writes here, and a
+        temporary file whose process is alive is that process's (e.g. an orphaned worker's)."""
+        self.check_layout()
         (self.dir / "cases").mkdir(parents=True, exist_ok=True)
         self.plots_dir.mkdir(exist_ok=True)
-        for stale in (self.dir / "cases").glob(f".*{TMP_MARK}*"):  # left by a killed run
-            stale.unlink(missing_ok=True)
+        self.remove_dead_temporaries()
+
+    def remove_dead_temporaries(self) -> int:
+        """Remove the temporary files of processes that are gone (e.g. this run's stopped workers)."""
+        return sum(remove_stale_temporaries(f) for f in (self.dir, self.dir / "cases", self.plots_dir))
 
     # -- cases ----------------------------------------------------------------------------
     def write_case(self, index: int, time: np.ndarray | None, columns: dict[str, np.ndarray],
                    units: dict[str, str], meta: dict[str, Any]) -> Path:
-        """Write a case's columns; ``time`` first when the case is a time series (None otherwise)."""
+        """Write a case's columns; ``time`` first when the case is a time series (None otherwise).
+
+        The metadata gets the digest of the columns (``DIGEST_KEY``), checked before reuse."""
         cols = dict(columns) if time is None else {"time": time, **columns}
         units = dict(units) if time is None else {"time": "s", **units}
         path = self.case_path(index)
-        _atomic_parquet(_column_table(cols, units, meta), path)
+        table = _column_table(cols, units, {})
+        meta = {**meta, DIGEST_KEY: table_digest(table)}
+        table = table.replace_schema_metadata({META_KEY: json.dumps(meta, default=str).encode()})
+        _atomic_parquet(table, path)
         return path
 
+    def remove_case(self, index: int) -> None:
+        """Remove a case's file (its case failed this time: an older result must not pass for this run's)."""
+        self.case_path(index).unlink(missing_ok=True)
+
     def case_meta(self, index: int) -> dict[str, Any] | None:
-        """The metadata of a stored case, or None when there is no readable file."""
+        """The metadata of a stored case, or None when there is no readable file (reads the footer only)."""
         path = self.case_path(index)
         if not path.exists():
             return None
@@ -117,17 +164,42 @@ class StudyStore:
         except Exception:  # unreadable or foreign file: treat as absent, it will be rewritten
             return None
 
-    def read_case(self, index: int) -> tuple[pd.DataFrame, dict[str, str]]:
-        table = pq.read_table(self.case_path(index))
+    def verified_case_meta(self, index: int, key: str | None = None) -> dict[str, Any] | None:
+        """The metadata of a stored case whose content matches its digest (and whose key is ``key``,
+        when given), or None: a damaged, truncated or unverifiable file is run again, never reused."""
+        meta = self.case_meta(index)
+        if not meta or (key is not None and meta.get("key") != key) or not meta.get(DIGEST_KEY):
+            return None
+        try:
+            table = pq.read_table(self.case_path(index))
+        except Exception:  # damaged pages: run again
+            return None
+        return meta if table_digest(table) == meta[DIGEST_KEY] else None
+
+    def read_case(self, index: int, verify: bool = False) -> tuple[pd.DataFrame, dict[str, str]]:
+        """A case's columns and units; with ``verify``, a file whose content does not match its recorded
+        digest raises ``StoreError`` (files written before digests were recorded are read as they are)."""
+        path = self.case_path(index)
+        table = pq.read_table(path)
+        if verify:
+            digest = json.loads((table.schema.metadata or {}).get(META_KEY, b"{}")).get(DIGEST_KEY)
+            if digest and table_digest(table) != digest:
+                raise StoreError(f"{path}: the content does not match its recorded checksum (the file is damaged)")
         units = {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in table.schema}
         return table.to_pandas(), units
 
     # -- manifest and provenance ----------------------------------------------------------
-    def write_manifest(self, records: list[dict[str, Any]], units: dict[str, str], meta: dict[str, Any]) -> Path:
-        frame = pd.DataFrame.from_records(records).sort_values("case").reset_index(drop=True)
-        cols = {c: frame[c].to_numpy() for c in frame.columns}
+    def write_manifest(self, records: list[dict[str, Any]], units: dict[str, str], meta: dict[str, Any],
+                       columns: Iterable[str] = ("case",)) -> Path:
+        """Write the manifest, one row per record; with no records (a run stopped before any case
+        finished) an empty table of ``columns``."""
+        frame = pd.DataFrame.from_records(records)
+        if len(frame):
+            frame = frame.sort_values("case").reset_index(drop=True)
+        else:
+            frame = pd.DataFrame({c: [] for c in dict.fromkeys(["case", *columns])})
         fields, arrays = [], []
-        for name, values in cols.items():
+        for name in frame.columns:
             arr = pa.array(frame[name].tolist())
             unit = units.get(name)
             fields.append(pa.field(name, arr.type, metadata={b"unit": unit.encode()} if unit else None))

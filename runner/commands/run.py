@@ -41,6 +41,14 @@ def register(sub) -> None:
 
 
 def handle(args) -> int:
+    """Ctrl-C at any moment stops the run with exit 130, finished cases kept (``interrupt_guard``)."""
+    from ..interrupts import interrupt_guard
+
+    with interrupt_guard():
+        return _handle(args)
+
+
+def _handle(args) -> int:
     from ..reference.claims_file import claims_of_study
     from ..execution import RunOptions
     from ..run import run_study
@@ -55,9 +63,11 @@ def handle(args) -> int:
                                   "--backend")])
     overrides = dict(parse_override(o) for o in args.overrides)
     studies = load_studies(args.targets, overrides)
+    check_outputs(studies, args.out)
     for study in studies:  # a broken claims file stops the run before anything is written, like a broken study
         if study.spec.reference:
-            claims_of_study(study.name, study.spec.reference, args.reference)
+            claims_of_study(study.name, study.spec.reference, args.reference,
+                            named_by=_where(*_key_line(study, "reference")))
     opts = RunOptions(executor=args.executor, workers=args.workers or os.cpu_count(), scheduler=args.scheduler,
                       force=args.force or args.update_baseline, backend=args.backend, progress=not args.quiet)
     worst = 0
@@ -82,6 +92,35 @@ def handle(args) -> int:
             print(message)
     print(f"results in {args.out.resolve()}")
     return worst
+
+
+def check_outputs(studies, out: Path) -> None:
+    """Every study's folder can be written: its name is not reserved, no symlink is in the way (exit 2 first)."""
+    from ..store import StoreError, StudyStore
+    from ..study import StudyError
+    from ..study.errors import Problem
+
+    problems = []
+    for study in studies:
+        try:
+            StudyStore(out, study.name).check_layout()
+        except StoreError as exc:
+            problems.append(Problem(*_key_line(study, "name"), "name", str(exc)))
+    if problems:
+        raise StudyError(problems)
+
+
+def _key_line(study, key: str) -> tuple[str, int | None]:
+    """The file and line of a top-level key of a study file (``--set`` when the command line set it)."""
+    from ..reference.claims_file import line_of_key
+
+    if key in (study.overrides or {}):
+        return "--set", None
+    return str(study.path), line_of_key(study.path, key)
+
+
+def _where(file: str, line: int | None) -> str:
+    return f"{file}:{line}" if line else file
 
 
 def _report(root: Path, reference: Path) -> None:

@@ -36,7 +36,12 @@ EXECUTORS: dict[str, Callable[[list[list[CaseTask]], RunOptions], Iterator[CaseR
 
 def execute(tasks: list[CaseTask], store: StudyStore, opts: RunOptions,
             on_record: Callable[[CaseRecord], None] | None = None) -> Outcome:
-    """Run what is not cached; KeyboardInterrupt marks the outcome interrupted (files stay whole)."""
+    """Run what is not cached; KeyboardInterrupt marks the outcome interrupted (files stay whole).
+
+    A case is reused when its file has the task's key and its content matches the digest
+    recorded in it (``StudyStore.verified_case_meta``). A case that fails loses any older file
+    of it, so no result of an earlier run passes for this run's. Interrupted, the executor
+    stops its workers and the temporary files of the stopped processes are removed."""
     outcome = Outcome()
     todo = []
     for task in tasks:
@@ -54,12 +59,21 @@ def execute(tasks: list[CaseTask], store: StudyStore, opts: RunOptions,
 
     workers = opts.workers or os.cpu_count() or 1
     chunks = chunked(todo, workers, bool(todo) and get_kind(todo[0].kind).batchable)
+    records = EXECUTORS[opts.executor](chunks, opts)
     try:
-        for record in EXECUTORS[opts.executor](chunks, opts):
+        for record in records:
+            if not record.ok:
+                store.remove_case(record.case)
             outcome.records.append(record)
             outcome.ran += 1
             if on_record:
                 on_record(record)
     except KeyboardInterrupt:
         outcome.interrupted = True
+    finally:
+        close = getattr(records, "close", None)
+        if close is not None:
+            close()  # stops the executor's workers if the loop ended early
+    if outcome.interrupted:
+        store.remove_dead_temporaries()
     return outcome

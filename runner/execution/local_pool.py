@@ -10,20 +10,99 @@ from .records import CaseRecord
 from .tasks import CaseTask
 from .worker import failed_record, run_chunk, run_task
 
+STOP_GRACE_S = 2.0  # a worker told to stop that is still alive after this is killed
+
 
 def forkserver_context():
     """multiprocessing's forkserver, preloaded with the runner and every kind: workers of the local
     pool and of the runner's Dask LocalCluster fork from it ready to run (no fork of a threaded
-    parent; imports paid once per process, not once per worker and study)."""
+    parent; imports paid once per process, not once per worker and study). The server and its
+    workers ignore Ctrl-C: the server is started here with it ignored (a Ctrl-C during its imports
+    printed their traceback), and ``worker_signals`` keeps it so if another caller started it."""
     import multiprocessing as mp
+    from multiprocessing import forkserver
+
+    from ..interrupts import ignoring_interrupts
 
     ctx = mp.get_context("forkserver")
-    ctx.set_forkserver_preload(["runner.execution", "runner.kinds._preload"])
+    ctx.set_forkserver_preload(["runner.execution.worker_signals", "runner.execution", "runner.kinds._preload"])
+    with ignoring_interrupts():
+        forkserver.ensure_running()
+    _stop_at_exit(getattr(forkserver._forkserver, "_forkserver_pid", None))
+    _wait_until_ready(ctx)
     return ctx
+
+
+_STOPPING: set[int] = set()
+
+
+def _stop_at_exit(pid: int | None) -> None:
+    """End the forkserver when the runner exits: it ignores Ctrl-C, and after an early Ctrl-C it would
+    finish its imports (seconds) before noticing, holding the terminal's output pipes open meanwhile."""
+    import atexit
+    import os
+    import signal
+
+    if pid is None or pid in _STOPPING:
+        return
+    _STOPPING.add(pid)
+
+    def stop() -> None:
+        try:
+            os.kill(pid, signal.SIGTERM)
+        except OSError:
+            pass
+
+    atexit.register(stop)
+
+
+_READY: set[int] = set()  # forkservers (by pid) known to have finished their imports
+
+
+def _noop() -> None:
+    """What the readiness probe runs."""
+
+
+def _wait_until_ready(ctx) -> None:
+    """Start one trivial process: it returns once the forkserver has imported its preloaded modules
+    (seconds on a busy machine). Ctrl-C meanwhile stops the wait at once, and the probe, should it
+    start later, holds nothing of the run's. Afterwards pool workers start in milliseconds, so
+    starting them is held off from Ctrl-C (``run_local``) without delaying the stop."""
+    from multiprocessing import forkserver
+
+    pid = getattr(forkserver._forkserver, "_forkserver_pid", None)
+    if pid in _READY:
+        return
+    probe = ctx.Process(target=_noop, daemon=True)
+    probe.start()
+    probe.join()
+    _READY.add(pid)
 
 
 def _pool(workers: int) -> ProcessPoolExecutor:
     return ProcessPoolExecutor(max_workers=workers, mp_context=forkserver_context())
+
+
+def stop_pool(pool: ProcessPoolExecutor) -> None:
+    """Stop a pool now (Ctrl-C, or the caller stopped reading): cancel what is queued, end the workers.
+
+    ``shutdown(wait=True)`` would wait for every running chunk; the workers are terminated instead
+    (their case files are written by rename, so a stopped worker leaves whole files and at most a
+    temporary file, which the run removes). A second Ctrl-C meanwhile is ignored, so the workers
+    are never left running. Python 3.14's ``terminate_workers`` does the same."""
+    from ..interrupts import ignoring_interrupts
+
+    with ignoring_interrupts():
+        processes = list((getattr(pool, "_processes", None) or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            if process.is_alive():
+                process.terminate()
+        for process in processes:
+            process.join(STOP_GRACE_S)
+            if process.is_alive():
+                process.kill()
+                process.join(STOP_GRACE_S)
 
 
 def run_local(chunks: list[list[CaseTask]], workers: int) -> Iterator[CaseRecord]:
@@ -31,31 +110,44 @@ def run_local(chunks: list[list[CaseTask]], workers: int) -> Iterator[CaseRecord
 
     A dying worker breaks the whole pool, and the pool cannot say which task killed it,
     so every case that was still pending is retried alone in a fresh process: the one
-    that dies again is recorded as failed, the others complete.
+    that dies again is recorded as failed, the others complete. On Ctrl-C (or when the
+    caller stops reading) the workers are stopped at once (``stop_pool``).
     """
     if workers <= 1 or len(chunks) <= 1:
         for chunk in chunks:
             yield from run_chunk(chunk)
         return
+    from ..interrupts import deferring_interrupts
+
     suspects: list[CaseTask] = []
-    with _pool(min(workers, len(chunks))) as pool:
-        pending = {pool.submit(run_chunk, c): c for c in chunks}
-        try:
-            while pending:
-                done, _ = wait(pending, return_when=FIRST_COMPLETED)
-                for fut in done:
-                    chunk = pending.pop(fut)
-                    try:
-                        yield from fut.result()
-                    except BrokenProcessPool:
-                        suspects.extend(chunk)
-        except BaseException:
-            for fut in pending:
-                fut.cancel()
-            raise
+    pool = _pool(min(workers, len(chunks)))
+    try:
+        with deferring_interrupts():  # submitting starts the workers: none may start unknown to the pool
+            pending = {pool.submit(run_chunk, c): c for c in chunks}
+        while pending:
+            done, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in done:
+                chunk = pending.pop(fut)
+                try:
+                    records = fut.result()
+                except BrokenProcessPool:
+                    suspects.extend(chunk)
+                    continue
+                yield from records
+    except BaseException:  # KeyboardInterrupt, or GeneratorExit when the caller stops
+        stop_pool(pool)
+        raise
+    pool.shutdown(wait=True)
     for task in sorted(suspects, key=lambda t: t.index):
-        with _pool(1) as alone:
-            try:
-                yield alone.submit(run_task, task).result()
-            except BrokenProcessPool:
-                yield failed_record(task, "worker process died while running this case (crash in native code or abort)")
+        alone = _pool(1)
+        try:
+            with deferring_interrupts():
+                future = alone.submit(run_task, task)
+            record = future.result()
+        except BrokenProcessPool:
+            record = failed_record(task, "worker process died while running this case (crash in native code or abort)")
+        except BaseException:
+            stop_pool(alone)
+            raise
+        alone.shutdown(wait=True)
+        yield record

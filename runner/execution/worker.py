@@ -101,9 +101,9 @@ def _is_expected(exc: Exception) -> bool:
 
 
 def cached_record(store: StudyStore, task: CaseTask) -> CaseRecord | None:
-    """The record of a case whose stored file has this task's key (reused, not run), or None."""
-    meta = store.case_meta(task.index)
-    if not meta or meta.get("key") != task.key:
+    """The record of a case whose stored file has this task's key and an intact content (reused, not run), or None."""
+    meta = store.verified_case_meta(task.index, task.key)
+    if not meta:
         return None
     return CaseRecord(task.index, key=task.key, wall_time_s=0.0, cached=True,
                       scalars=meta.get("scalars", {}), scalar_units=meta.get("scalar_units", {}))

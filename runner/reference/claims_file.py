@@ -143,12 +143,34 @@ def load_claims(path: Path) -> ClaimsFile:
     return claims
 
 
-def claims_of_study(study: str, reference: str, base: Path = REFERENCE_DIR) -> list:
-    """The claims of the file a study names (``reference:``), checked to be about that study."""
-    path = resolve(reference, base)
-    if not path.exists():
-        raise StudyError([Problem(path, None, "reference", f"claims file {reference!r} not found in {base}")])
-    claims = load_claims(path)
-    if study not in claims.studies:
-        raise StudyError([Problem(path, None, "study", f"the claims are about {claims.studies}, not {study!r}")])
+def claims_of_study(study: str, reference: str, base: Path = REFERENCE_DIR, named_by: str | None = None) -> list:
+    """The claims of the file a study names (``reference:``), checked to be about that study.
+
+    ``named_by`` is where the study names the file (``study.yaml:7``): each problem then names
+    both the claims file and line and the study file, so a user knows which of the two to fix."""
+    try:
+        path = resolve(reference, base)
+        if not path.exists():
+            raise StudyError([Problem(path, None, "reference", f"claims file {reference!r} not found in {base}")])
+        claims = load_claims(path)
+        if study not in claims.studies:
+            raise StudyError([Problem(path, line_of_key(path, "study"), "study",
+                                      f"the claims are about {claims.studies}, not {study!r}")])
+    except StudyError as exc:
+        if named_by is None:
+            raise
+        raise StudyError([Problem(p.file, p.line, p.field, f"{p.message} (claims file named by {named_by})")
+                          for p in exc.problems]) from None
     return claims.claims_for(study)
+
+
+def line_of_key(path: Path, key: str) -> int | None:
+    """The line of a top-level key in a YAML file (None when it is not written as ``key:``)."""
+    import re
+
+    pattern = re.compile(rf"^{re.escape(key)}\s*:")
+    try:
+        lines = Path(path).read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError):
+        return None
+    return next((n for n, text in enumerate(lines, 1) if pattern.match(text)), None)
