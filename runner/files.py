@@ -88,13 +88,19 @@ def remove_stale_temporaries(folder: Path, pids: set[int] | None = None) -> int:
 
 
 def _alive(pid: int) -> bool:
+    """Whether process ``pid`` exists and is not a zombie (a killed worker whose parent died too stays
+    a zombie until something reaps it, and writes nothing any more)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
     except PermissionError:  # someone else's process: alive
         return True
-    return True
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return True  # no /proc: trust kill(0)
+    return stat.rpartition(")")[2].split()[:1] not in (["Z"], ["X"])
 
 
 def table_digest(table: pa.Table) -> str:

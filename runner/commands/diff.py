@@ -49,6 +49,8 @@ def handle(args) -> int:
     if table:
         print(table)
     print(diff.summary())
+    for problem in diff.structural:  # in full: the table cuts reasons short, and these name the file to look at
+        print(f"cannot compare: {problem}", file=sys.stderr)
     report = args.report or (args.results / "diff-report.md" if args.results.is_dir() else None)
     if report is not None:
         print(f"diff report: {write_diff_report(diff, report).resolve()}")

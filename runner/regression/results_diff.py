@@ -12,7 +12,9 @@ a claim judged on one side only cannot be compared.
 Exit code of ``cjoint diff`` (``ResultsDiff.exit_code``):
 
 - 2, cannot compare: a folder is missing or holds no study, the two folders hold
-  different studies, a study's cases differ (missing or extra), its kind changed, or
+  different studies, a study's cases differ (missing or extra), its kind changed, a
+  manifest or case file is truncated, damaged (its content digest does not match) or
+  unreadable (the path is named), or
   (when nothing failed) a column is new, gone, or changed unit or type;
 - 1, regression: some value is outside the tolerances, or a claim's verdict changed;
 - 0, same.
@@ -27,6 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import pandas as pd
+import pyarrow as pa
 
 from ..compare.frames import FrameComparison, FrameTolerances, compare_frames
 from ..compare.scalar import ScalarTolerance
@@ -179,10 +182,10 @@ def diff_study(result_dir: Path, baseline_dir: Path, tolerances: DiffTolerances 
     theirs = StudyStore(baseline_dir.parent, baseline_dir.name)
     out = StudyDiff(result_dir.name)
     try:
-        m_ours, m_theirs = ours.read_manifest(), theirs.read_manifest()
-        meta_ours, meta_theirs = ours.manifest_meta(), theirs.manifest_meta()
-    except (StoreError, OSError, ValueError) as exc:
-        out.problem = f"cannot read a manifest: {exc}"
+        m_ours, meta_ours, u_ours = _read_manifest(ours)
+        m_theirs, meta_theirs, u_theirs = _read_manifest(theirs)
+    except StoreError as exc:
+        out.problem = str(exc)
         return out
     for key in ("study", "kind"):
         if meta_ours.get(key) != meta_theirs.get(key):
@@ -196,8 +199,7 @@ def diff_study(result_dir: Path, baseline_dir: Path, tolerances: DiffTolerances 
         return out
     frames = tolerances.frames()
     out.manifest = compare_frames(_by_case(m_ours), _by_case(m_theirs), x=None, tolerances=frames,
-                                  ignore=_ignored(m_ours, m_theirs), result_units=ours.manifest_units(),
-                                  baseline_units=theirs.manifest_units())
+                                  ignore=_ignored(m_ours, m_theirs), result_units=u_ours, baseline_units=u_theirs)
     for case in sorted(int(c) for c in cases_theirs):
         base_file, our_file = theirs.case_path(case), ours.case_path(case)
         if not base_file.exists():
@@ -207,15 +209,44 @@ def diff_study(result_dir: Path, baseline_dir: Path, tolerances: DiffTolerances 
         if not our_file.exists():
             out.case_problems[case] = "the case file is missing in the results"
             continue
-        (f_ours, u_ours), (f_theirs, u_theirs) = ours.read_case(case), theirs.read_case(case)
+        try:
+            (f_ours, cu_ours), (f_theirs, cu_theirs) = _read_case(ours, case), _read_case(theirs, case)
+        except StoreError as exc:
+            out.case_problems[case] = str(exc)
+            continue
         out.cases[case] = compare_frames(f_ours, f_theirs, x="time", tolerances=frames,
-                                         ignore=_ignored(f_ours, f_theirs), result_units=u_ours,
-                                         baseline_units=u_theirs)
+                                         ignore=_ignored(f_ours, f_theirs), result_units=cu_ours,
+                                         baseline_units=cu_theirs)
     try:
         out.verdicts = diff_verdicts(result_dir, baseline_dir)
     except (OSError, ValueError, KeyError, TypeError) as exc:
         out.problem = f"cannot read a {VERDICTS_NAME}: {type(exc).__name__}: {exc}"
     return out
+
+
+#: what pyarrow and the file system raise for a truncated, damaged or unreadable file
+UNREADABLE = (OSError, ValueError, KeyError, pa.ArrowException)
+
+
+def _read_manifest(store: StudyStore) -> tuple[pd.DataFrame, dict, dict[str, str]]:
+    """A study's manifest, its metadata and units; an unreadable one is a ``StoreError`` naming the file."""
+    try:
+        return store.read_manifest(), store.manifest_meta(), store.manifest_units()
+    except StoreError:
+        raise
+    except UNREADABLE as exc:
+        raise StoreError(f"cannot read the manifest {store.manifest_path}: {type(exc).__name__}: {exc}") from exc
+
+
+def _read_case(store: StudyStore, case: int) -> tuple[pd.DataFrame, dict[str, str]]:
+    """A case file, its content checked against its recorded digest; unreadable or damaged: ``StoreError``
+    naming the file (the diff cannot compare it: exit 2, not a regression)."""
+    try:
+        return store.read_case(case, verify=True)
+    except StoreError:
+        raise
+    except UNREADABLE as exc:
+        raise StoreError(f"cannot read the case file {store.case_path(case)}: {type(exc).__name__}: {exc}") from exc
 
 
 def diff_verdicts(result_dir: Path, baseline_dir: Path) -> list[VerdictComparison]:
