@@ -134,10 +134,10 @@ def run_local(chunks: list[list[CaseTask]], workers: int) -> Iterator[CaseRecord
                     suspects.extend(chunk)
                     continue
                 yield from records
+        pool.shutdown(wait=True)
     except BaseException:  # KeyboardInterrupt, or GeneratorExit when the caller stops
         stop_pool(pool)
         raise
-    pool.shutdown(wait=True)
     for task in sorted(suspects, key=lambda t: t.index):
         alone = _pool(1)
         try:
