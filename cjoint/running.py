@@ -47,7 +47,7 @@ def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *
     reference = Path(reference_dir) if reference_dir is not None else REFERENCE_DIR
     # the checks of `cjoint run`: a bad study, backend or claims file stops the run before anything is written
     study = load_checked_studies([path], dict(_override(key, value) for key, value in values.items()), backend,
-                                 reference)[0]
+                                 reference, Path(out))[0]
     opts = RunOptions(executor=executor, workers=workers or os.cpu_count(), scheduler=scheduler, force=force,
                       backend=backend, progress=progress)
     summary = run_study(study, Path(out), opts)

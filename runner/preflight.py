@@ -1,8 +1,8 @@
 """Everything checked before a run starts, shared by `cjoint run` and `cjoint.run`.
 
-A run either starts with every study valid, every kind able to use the backend asked for
-and every claims file readable, or it writes nothing: the same promise from the command
-line and from Python, so both call this one function.
+A run either starts with every study valid, every kind able to use the backend asked for,
+every output folder writable and every claims file readable, or it writes nothing: the
+same promise from the command line and from Python, so both call this one function.
 """
 
 from __future__ import annotations
@@ -12,15 +12,49 @@ from typing import Any, Iterable
 
 
 def load_checked_studies(targets: Iterable[Path], overrides: dict[str, Any], backend: str | None,
-                         reference_dir: Path) -> list:
-    """Load and validate the study files, then check backends and claims files; raises on the first problem."""
+                         reference_dir: Path, out: Path) -> list:
+    """Load and validate the study files, then check backends, output folders and claims files.
+
+    Raises ``StudyError`` (or the kinds' ``UnsupportedBackend``) on the first problem found.
+    """
     from .kinds import check_backends
     from .reference.claims_file import claims_of_study
     from .study import load_studies
 
     studies = load_studies(list(targets), overrides)
-    check_backends(studies, backend)
-    for study in studies:
+    check_backends(studies, backend)  # every kind runs on the backend asked for
+    check_outputs(studies, Path(out))
+    for study in studies:  # a broken claims file stops the run before anything is written, like a broken study
         if study.spec.reference:
-            claims_of_study(study.name, study.spec.reference, reference_dir)
+            claims_of_study(study.name, study.spec.reference, reference_dir,
+                            named_by=_where(*_key_line(study, "reference")))
     return studies
+
+
+def check_outputs(studies, out: Path) -> None:
+    """Every study's folder can be written: its name is not reserved, no symlink is in the way (exit 2 first)."""
+    from .store import StoreError, StudyStore
+    from .study import StudyError
+    from .study.errors import Problem
+
+    problems = []
+    for study in studies:
+        try:
+            StudyStore(out, study.name).check_layout()
+        except StoreError as exc:
+            problems.append(Problem(*_key_line(study, "name"), "name", str(exc)))
+    if problems:
+        raise StudyError(problems)
+
+
+def _key_line(study, key: str) -> tuple[str, int | None]:
+    """The file and line of a top-level key of a study file (``--set`` when the command line set it)."""
+    from .reference.claims_file import line_of_key
+
+    if key in (study.overrides or {}):
+        return "--set", None
+    return str(study.path), line_of_key(study.path, key)
+
+
+def _where(file: str, line: int | None) -> str:
+    return f"{file}:{line}" if line else file

@@ -69,6 +69,8 @@ def handle(args) -> int:
         if table:
             print(table)
         print(diff.summary())
+    for problem in diff.structural:  # in full: the table cuts reasons short, and these name the file to look at
+        print(f"cannot compare: {problem}", file=sys.stderr)
     if args.report is not None:
         print(f"diff report: {write_diff_report(diff, args.report).resolve()}", file=say)
     if args.junit is not None:

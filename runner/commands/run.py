@@ -45,11 +45,18 @@ def register(sub) -> None:
 
 
 def handle(args) -> int:
-    from ..reference.claims_file import claims_of_study
+    """Ctrl-C at any moment stops the run with exit 130, finished cases kept (``interrupt_guard``)."""
+    from ..interrupts import interrupt_guard
+
+    with interrupt_guard():
+        return _handle(args)
+
+
+def _handle(args) -> int:
     from ..execution import RunOptions
-    from ..kinds import check_backends
+    from ..preflight import load_checked_studies
     from ..run import run_study
-    from ..study import StudyError, load_studies, parse_override
+    from ..study import StudyError, parse_override
     from ..study.errors import Problem
 
     if args.workers is not None and args.workers < 1:
@@ -59,11 +66,7 @@ def handle(args) -> int:
                                   "the baseline is the study files as they stand (CI re-runs them): drop --set and "
                                   "--backend")])
     overrides = dict(parse_override(o) for o in args.overrides)
-    studies = load_studies(args.targets, overrides)
-    check_backends(studies, args.backend)  # every kind runs on the backend asked for, before anything runs
-    for study in studies:  # a broken claims file stops the run before anything is written, like a broken study
-        if study.spec.reference:
-            claims_of_study(study.name, study.spec.reference, args.reference)
+    studies = load_checked_studies(args.targets, overrides, args.backend, args.reference, args.out)
     opts = RunOptions(executor=args.executor, workers=args.workers or os.cpu_count(), scheduler=args.scheduler,
                       force=args.force or args.update_baseline, backend=args.backend, progress=not args.quiet,
                       store_mode=args.store_mode)
