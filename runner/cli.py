@@ -17,7 +17,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="cjoint",
         description="Nonlinear dynamics of a compliant exoskeleton joint: run declarative YAML studies into "
-                    "Parquet results and reports, and build the joint as FMI 2.0 co-simulation FMUs.",
+                    "Parquet results and reports, and build the joint as FMI 2.0 and 3.0 FMUs.",
         epilog="Run 'cjoint COMMAND --help' for a command's options. Set CJOINT_DEBUG=1 for tracebacks.")
     parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -70,8 +70,12 @@ def _clip(text: str) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    try:  # a Ctrl-C while the commands are imported is an interrupt like any other
+        parser = build_parser()
+        args = parser.parse_args(argv)
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
     handler = getattr(args, "handler", None)
     if handler is None:
         parser.print_help()

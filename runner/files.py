@@ -23,9 +23,10 @@ from typing import Callable, TextIO
 
 import pyarrow as pa
 
+from .paths import LOCK_NAME  # defined beside the reserved names it belongs to
+
 TMP_MARK = ".tmp-"
 _TMP_PID = re.compile(re.escape(TMP_MARK) + r"(\d+)(-[0-9a-f]+)?$")
-LOCK_NAME = ".cjoint.lock"
 
 
 class StoreError(RuntimeError):

@@ -25,7 +25,8 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .files import (LOCK_NAME, TMP_MARK, FolderLock, StoreError, atomic_write, atomic_write_bytes,
+from .paths import RESERVED_NAMES, reserved_name_problem
+from .files import (TMP_MARK, FolderLock, StoreError, atomic_write, atomic_write_bytes,
                     remove_stale_temporaries, table_digest)
 
 __all__ = ["META_KEY", "RESERVED_NAMES", "TMP_MARK", "StoreError", "StoredStudy", "StudyStore", "atomic_write",
@@ -33,17 +34,6 @@ __all__ = ["META_KEY", "RESERVED_NAMES", "TMP_MARK", "StoreError", "StoredStudy"
 
 META_KEY = b"cjoint"
 DIGEST_KEY = "digest"  # in a case file's metadata: ``table_digest`` of its columns
-#: names a study folder may not take: the results folder's own files (``cjoint run`` writes index.html,
-#: ``cjoint diff`` diff-report.md) and the project's committed folders under results/
-RESERVED_NAMES = ("index.html", "diff-report.md", "reference", "baseline", LOCK_NAME)
-
-
-def reserved_name_problem(name: str) -> str | None:
-    """Why ``name`` cannot be a study folder (it would overwrite or be taken for the run's own files), or None."""
-    if name.lower() in RESERVED_NAMES:
-        return (f"study name {name!r} is reserved: the results folder holds a file or folder of that name "
-                f"(reserved: {', '.join(RESERVED_NAMES[:4])}); choose another name")
-    return None
 
 
 def _inside(root: Path, path: Path) -> Path:

@@ -62,7 +62,10 @@ def run_dask(chunks: list[list[CaseTask]], workers: int, scheduler: str | None,
     if scheduler:
         client = Client(scheduler)
     else:
-        cluster = start_local_cluster(workers)
+        from ..interrupts import deferring_interrupts
+
+        with deferring_interrupts():  # a Ctrl-C now would leave a half-built cluster behind
+            cluster = start_local_cluster(workers)
         client = Client(cluster)
     try:
         try:

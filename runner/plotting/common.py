@@ -21,8 +21,12 @@ def pyplot():
 
 
 def save_figure(fig, path: Path) -> Path:
-    """Write a figure at the resolution every report uses and free it (figures pile up in sweeps)."""
-    fig.savefig(path, dpi=110)
+    """Write a figure at the resolution every report uses and free it (figures pile up in sweeps).
+
+    Atomic (a temporary name, then a rename): a stopped run or a full disk leaves no half-drawn PNG."""
+    from ..files import save_figure_atomically
+
+    save_figure_atomically(fig, path, dpi=110)
     pyplot().close(fig)
     return path
 

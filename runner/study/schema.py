@@ -177,10 +177,22 @@ class SweepSpec(Strict):
     parameters: dict[Annotated[str, AfterValidator(_sweep_path)], SweepValues] = Field(min_length=1)
 
 
+def _not_reserved(name: str) -> str:
+    """A study may not be named like the results folder's own files (``cjoint validate`` says so too)."""
+    from ..paths import reserved_name_problem
+
+    problem = reserved_name_problem(name)
+    if problem:
+        raise ValueError(problem)
+    return name
+
+
 class StudyBase(Strict):
     """Fields every study file has."""
 
-    name: str = Field(pattern=NAME_PATTERN, description="folder name of the results: letters, digits, _ . -")
+    name: Annotated[str, AfterValidator(_not_reserved)] = Field(
+        pattern=NAME_PATTERN, description="folder name of the results: letters, digits, _ . - (not a name the "
+                                          "results folder uses itself, such as index.html)")
     kind: str
     title: str = ""
     source: str = Field("", description="where the case comes from, e.g. 'thesis Fig. 4.2'")
