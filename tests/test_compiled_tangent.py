@@ -3,7 +3,7 @@
 - Jacobian of the equation of motion: central differences of the model's own ``rhs``;
   Jacobian of the RK4 map (the monodromy matrix): fourth-order central differences of the
   compiled state flow. Both to 1e-8 of the matrix norm, for each law x gravity mode.
-- Monodromy: the numpy variational RK4 of runner.analysis.lyapunov (the same scheme, so to
+- Monodromy: the numpy variational RK4 of runner.analysis.forced.variational (the same scheme, so to
   rounding) and scipy DOP853 at rtol 1e-12 of the variational system written here from the
   model's torque.stiffness (RK4 at 2048 steps per period, 16384 for the stiffer cable joint).
 - Liouville: det X(T) = exp(-B T / I) exactly for the flow (trace of the Jacobian is -B/I);
@@ -113,9 +113,9 @@ def test_monodromy_equals_central_differences_of_the_compiled_flow(law, gravity)
 
 
 def numpy_monodromy(j: PendulumJoint, y: np.ndarray, periods: int, spp: int) -> np.ndarray:
-    """The runner's numpy variational RK4 (lyapunov.monodromy_rhs in the forcing phase), as matrix[r, c]."""
-    from runner.analysis.lyapunov import monodromy_rhs
-    from runner.analysis.steady_state import phase_time_rhs
+    """The runner's numpy variational RK4 (forced.variational.monodromy_rhs in the forcing phase), as matrix[r, c]."""
+    from runner.analysis.forced.phase_integration import phase_time_rhs
+    from runner.analysis.forced.variational import monodromy_rhs
 
     rhs = phase_time_rhs(monodromy_rhs(j), j.forcing.frequency)
     n = y.shape[1]
