@@ -243,6 +243,20 @@ class FmuInstance:
         self.messages.clear()
         self._call("reset")
 
+    def get_state(self, previous=None):
+        """A snapshot of the whole instance (fmi2GetFMUstate); ``previous``, a snapshot of this
+        instance, is freed after the new one is taken."""
+        state = self._call("getFMUstate")
+        if previous is not None:
+            self.free_state(previous)
+        return state
+
+    def set_state(self, state) -> None:
+        self._call("setFMUstate", state)
+
+    def free_state(self, state) -> None:
+        self._call("freeFMUstate", state)
+
     def free(self) -> None:
         """fmi2FreeInstance without unloading the library (FMPy's freeInstance also dlcloses)."""
         if self._alive:

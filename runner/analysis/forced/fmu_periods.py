@@ -1,0 +1,178 @@
+"""Whole forcing periods of a batch of forced cases on a joint FMU: the FMU's counterpart of ``integrate_periods``.
+
+The FMU is driven by its internal harmonic source (``forcing_amplitude``, ``forcing_frequency``,
+``forcing_phase``), so nothing is held over a communication step; its ``internal_step`` is
+chosen so that it takes exactly the native number of RK4 steps per forcing period (a forcing
+period T split into ``steps_per_period`` equal steps, as ``integrate_periods`` does in the
+phase tau = w t: RK4 commutes with that linear change of time, so both schemes are the same
+up to rounding). A communication step spans ``sample_every`` RK4 steps, so a run sampled only
+at the stroboscopic points costs one fmi2DoStep per forcing period.
+
+One instance per worker process (``shared_instance``, reset when a batch starts). The cases
+of a batch are lanes: each lane is initialised once (its parameters are fixed after
+initialisation) and its whole FMU state is kept as a snapshot (fmi2GetFMUstate) between
+calls, so a settle loop of short chunks, or the up and down lanes of a sweep, continue
+exactly where they stopped without re-initialising. A new forcing frequency or amplitude
+is a new lane set, initialised from the carried (theta, theta').
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from fmu_src.model import PendulumJoint
+
+from ...backends.base import check_deadline
+from ...backends.fmu import FmuCallError, FmuInstance, resolve_fmu, shared_instance, system_values
+from .phase_integration import TWO_PI, PhaseTrajectory, batch_shape, broadcast_state, forcing_frequency, select_case
+
+FMU_BACKENDS = {"fmu": "c", "fmu_py": "py"}
+# the internal step a hair above T / steps_per_period: the FMU takes ceil(span / internal_step - 1e-12) steps,
+# and the rounding of a long run's span (t + h) - t must not add one
+STEP_MARGIN = 1e-9
+LYAPUNOV_NOTE = ("an FMU gives no tangent dynamics (no directional derivatives in the FMI 2 co-simulation "
+                 "interface): no Lyapunov exponent")
+SHOOT_NOTE = "Newton shooting needs the tangent dynamics, which an FMU does not give: settled by integration only"
+
+
+def is_fmu(backend: str | None) -> bool:
+    return backend in FMU_BACKENDS
+
+
+def fmu_of(backend: str) -> str:
+    """The FMU a backend name runs: "c" (CompliantJoint.fmu) or "py" (CompliantJointPy.fmu)."""
+    if backend not in FMU_BACKENDS:
+        raise ValueError(f"{backend!r} is not an FMU backend; use one of {sorted(FMU_BACKENDS)}")
+    return FMU_BACKENDS[backend]
+
+
+@dataclass
+class _Lane:
+    joint: PendulumJoint
+    omega: float
+    snapshot: object = None  # the lane's FMU state between calls (None: the instance holds it, or not started)
+    time: float = 0.0
+    y: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    alive: bool = True
+
+
+class FmuLanes:
+    """The cases of a (batched) forced joint as lanes of one FMU instance, advanced whole periods at a time.
+
+    ``advance`` has the output of ``integrate_periods``: a PhaseTrajectory with y of shape
+    (n_out, 2, *batch). A lane whose state becomes non-finite or whose |theta| passes
+    ``escape`` stops there and reads NaN from then on (as a native lane that escapes).
+    """
+
+    def __init__(self, joint: PendulumJoint, y0: np.ndarray, steps_per_period: int, fmu: str = "c",
+                 tau0: float = 0.0, escape: float = np.inf):
+        self.shape = batch_shape(joint)
+        self.omega = forcing_frequency(joint)
+        self.steps_per_period = int(steps_per_period)
+        self.escape = escape
+        self.tau = float(tau0)
+        state = broadcast_state(y0, self.shape).reshape(2, -1)
+        n = state.shape[1]
+        w_all = np.broadcast_to(self.omega, self.shape).reshape(-1) if self.shape else np.array([float(self.omega)])
+        self.lanes = [_Lane(select_case(joint, self.shape, j), float(w_all[j])) for j in range(n)]
+        self.instance: FmuInstance = shared_instance(resolve_fmu(fmu), "periods")
+        self._current: int | None = None
+        self._started = False
+        for j, lane in enumerate(self.lanes):
+            self._start(j, state[:, j])
+
+    def _start(self, j: int, y0: np.ndarray) -> None:
+        lane = self.lanes[j]
+        self._park()
+        if self._started:
+            self.instance.reset()
+        self._started = True
+        lane.time, lane.y = self.tau / lane.omega, np.array(y0, dtype=float)
+        if not np.all(np.isfinite(lane.y)) or abs(lane.y[0]) > self.escape:
+            lane.alive, lane.y = False, np.full(2, np.nan)
+            return
+        h = TWO_PI / (lane.omega * self.steps_per_period)
+        self.instance.initialize(system_values(lane.joint, lane.y, h * (1.0 + STEP_MARGIN)), lane.time)
+        self._current = j
+
+    def _park(self) -> None:
+        """Save the lane the instance holds into its snapshot (only needed when there are other lanes)."""
+        if self._current is not None and len(self.lanes) > 1:
+            lane = self.lanes[self._current]
+            lane.snapshot = self.instance.get_state(lane.snapshot)
+        self._current = None if len(self.lanes) > 1 else self._current
+
+    def _select(self, j: int) -> None:
+        if self._current == j:
+            return
+        self._park()
+        self.instance.set_state(self.lanes[j].snapshot)
+        self._current = j
+
+    @property
+    def state(self) -> np.ndarray:
+        """The current state of every lane, shape (2, *batch)."""
+        return np.stack([lane.y for lane in self.lanes], axis=1).reshape((2,) + self.shape)
+
+    def advance(self, n_periods: int, sample_every: int = 1, active: np.ndarray | None = None) -> PhaseTrajectory:
+        """``n_periods`` whole forcing periods of every lane (or of the ``active`` ones; the others stay
+        put and repeat their state), sampled every ``sample_every`` RK4 steps."""
+        spp = self.steps_per_period
+        if spp % sample_every:
+            raise ValueError("sample_every must divide steps_per_period")
+        per_period = spp // sample_every
+        n_out = int(n_periods) * per_period + 1
+        out = np.empty((n_out, 2, len(self.lanes)))
+        act = np.ones(len(self.lanes), bool) if active is None else np.broadcast_to(active, self.shape).reshape(-1)
+        for j, lane in enumerate(self.lanes):
+            out[0, :, j] = lane.y
+            if not (act[j] and lane.alive):
+                out[1:, :, j] = lane.y  # an inactive lane stays put; an escaped one stays NaN
+                continue
+            self._select(j)
+            span = TWO_PI / lane.omega / per_period  # one communication step
+            t0 = lane.time
+            for k in range(1, n_out):
+                try:
+                    self.instance.step(t0 + (k - 1) * span, span)
+                    y = self.instance.get(("theta", "omega"))
+                except FmuCallError as exc:
+                    if not any("non-finite" in m for m in exc.messages):
+                        raise
+                    y = [np.nan, np.nan]
+                if not (np.isfinite(y[0]) and np.isfinite(y[1])) or abs(y[0]) > self.escape:
+                    out[k:, :, j] = np.nan
+                    lane.alive, lane.y, self._current = False, np.full(2, np.nan), None
+                    break
+                out[k, :, j] = y
+                if k % per_period == 0:
+                    check_deadline(t0 + k * span)
+            else:
+                lane.time, lane.y = t0 + (n_out - 1) * span, out[-1, :, j].copy()
+        tau = self.tau + TWO_PI / per_period * np.arange(n_out)
+        if active is None or np.all(act):
+            self.tau = float(tau[-1])
+        return PhaseTrajectory(tau=tau, omega=self.omega, y=out.reshape((n_out, 2) + self.shape))
+
+    def close(self) -> None:
+        """Free the lanes' snapshots (the instance itself stays with the worker)."""
+        for lane in self.lanes:
+            if lane.snapshot is not None:
+                self.instance.free_state(lane.snapshot)
+                lane.snapshot = None
+        self._current = None
+
+    def __enter__(self) -> "FmuLanes":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def fmu_integrate_periods(joint: PendulumJoint, y0: np.ndarray, n_periods: int, steps_per_period: int = 128,
+                          sample_every: int = 1, fmu: str = "c", tau0: float = 0.0) -> PhaseTrajectory:
+    """``integrate_periods`` (RK4) on the FMU: the same samples, the same shapes, equal to rounding."""
+    with FmuLanes(joint, y0, steps_per_period, fmu, tau0) as lanes:
+        return lanes.advance(n_periods, sample_every)
