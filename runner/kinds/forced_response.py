@@ -25,7 +25,8 @@ from ..analysis.forced.measures import measure_trajectory
 from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory
 from ..backends.base import Trajectory, trajectory_from_states
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
-from . import NATIVE, BatchedKind, CaseResult, Scalars, check_backend, register_kind
+from ..analysis.forced import fmu_periods
+from . import TIME_DOMAIN, BatchedKind, CaseResult, Scalars, check_backend, register_kind
 from ._build import initial_state, pendulum
 
 
@@ -147,7 +148,7 @@ def run_forced_cases(cases: list, joints: list[PendulumJoint], spec: ForcedInteg
 class ForcedResponse(BatchedKind):
     name = "forced_response"
     Study = ForcedResponseStudy
-    backends = NATIVE  # its own batched RK4 in forcing phase
+    backends = TIME_DOMAIN  # its own batched RK4 in forcing phase, or the FMU's (no Lyapunov exponent there)
 
     def run_batch(self, cases: list[ForcedResponseStudy], backend: str | None = None) -> list[CaseResult | Exception]:
         """Cases with the same integration settings and stackable models advance as one batch."""
@@ -157,11 +158,21 @@ class ForcedResponse(BatchedKind):
         if len(cases) > 1 and (len(specs) != 1 or not can_stack(joints)):
             return self.run_each(cases, backend)
         spec = cases[0].integration
-        run = run_forced_cases(cases, joints, spec)
+        if fmu_periods.is_fmu(backend):
+            from ..analysis.forced.fmu_sweeps import fmu_run_forced
+
+            run = fmu_run_forced(stack(joints) if len(joints) > 1 else joints[0], initial_states(cases),
+                                 spec.transient_periods, spec.window_periods, spec.steps_per_period, spec.max_period,
+                                 spec.period_rtol, spec.steps_per_period // spec.samples_per_period,
+                                 fmu_periods.fmu_of(backend))
+        else:
+            run = run_forced_cases(cases, joints, spec)
         out: list[CaseResult | Exception] = []
         for lane, (case, joint) in enumerate(zip(cases, joints)):
             try:
                 scalars = forced_scalars(run, lane, case.forcing.phase, spec)
+                if fmu_periods.is_fmu(backend):
+                    scalars.put("lyapunov_note", fmu_periods.LYAPUNOV_NOTE)
                 traj = forced_series(joint, run, lane, spec.samples_per_period)
                 out.append(CaseResult.of(traj, scalars))
             except Exception as exc:  # one lane's failure is its own

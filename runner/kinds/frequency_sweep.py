@@ -38,7 +38,8 @@ from ..analysis.forced.sweep import FrequencySweep, frequency_sweep
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, StateSpec, Strict, StudyBase
-from . import NATIVE, BatchedKind, CaseResult, Scalars, check_backend, register_kind
+from ..analysis.forced import fmu_periods
+from . import TIME_DOMAIN, BatchedKind, CaseResult, Scalars, check_backend, register_kind
 from ._build import pendulum
 from .forced_response import initial_states
 
@@ -248,7 +249,7 @@ def _concat(parts: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
 class FrequencySweepKind(BatchedKind):
     name = "frequency_sweep"
     Study = FrequencySweepStudy
-    backends = NATIVE  # its own batched RK4 in forcing phase
+    backends = TIME_DOMAIN  # its own batched RK4 in forcing phase, or the FMU's (settled without shooting)
 
     def run_batch(self, cases: list[FrequencySweepStudy], backend: str | None = None) -> list[CaseResult | Exception]:
         """Sweeps on one frequency grid with one integration setting advance together."""
@@ -258,14 +259,26 @@ class FrequencySweepKind(BatchedKind):
         if len(cases) > 1 and (len(same) != 1 or not can_stack(joints)):
             return self.run_each(cases, backend)
         spec, grid = cases[0].integration, cases[0].frequencies.values()
-        sweep = frequency_sweep(stack(joints) if len(joints) > 1 else joints[0], grid, spec.settle_periods,
-                                spec.measure_periods, spec.steps_per_period, y0=initial_states(cases),
-                                initial_settle_periods=spec.initial_settle_periods, settle_tol=spec.settle_tol,
-                                check_every=spec.check_every, shoot=spec.shoot, predictor=spec.predictor)
+        if fmu_periods.is_fmu(backend):
+            from ..analysis.forced.fmu_sweeps import fmu_frequency_sweep
+
+            sweep = fmu_frequency_sweep(stack(joints) if len(joints) > 1 else joints[0], grid, spec.settle_periods,
+                                        spec.measure_periods, spec.steps_per_period, y0=initial_states(cases),
+                                        initial_settle_periods=spec.initial_settle_periods,
+                                        settle_tol=spec.settle_tol, check_every=spec.check_every,
+                                        predictor=spec.predictor, fmu=fmu_periods.fmu_of(backend))
+        else:
+            sweep = frequency_sweep(stack(joints) if len(joints) > 1 else joints[0], grid, spec.settle_periods,
+                                    spec.measure_periods, spec.steps_per_period, y0=initial_states(cases),
+                                    initial_settle_periods=spec.initial_settle_periods, settle_tol=spec.settle_tol,
+                                    check_every=spec.check_every, shoot=spec.shoot, predictor=spec.predictor)
         out: list[CaseResult | Exception] = []
         for lane, (case, joint) in enumerate(zip(cases, joints)):
             try:
-                out.append(self._result(case, joint, sweep, lane))
+                result = self._result(case, joint, sweep, lane)
+                if fmu_periods.is_fmu(backend) and spec.shoot:
+                    result.scalars["shoot_note"] = fmu_periods.SHOOT_NOTE
+                out.append(result)
             except Exception as exc:
                 out.append(exc)
         return out

@@ -1,0 +1,114 @@
+"""The forced kinds through the joint FMUs: forced periods, frequency and amplitude sweeps, basins, against native.
+
+The native batched RK4 in forcing phase is the reference; the FMU, driven by its internal
+harmonic source with its internal step set to the native steps per forcing period, runs the
+same scheme, so the two agree to rounding on stable orbits (and the tests ask 1e-6 relative
+for the sweeps, 1e-8 of the attractor for the forced periods, far looser than what they give).
+"""
+
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+import pytest
+
+from fmu_src.model import Gravity, Harmonic, PendulumJoint, PolynomialTorque
+from fmu_support import built_fmus
+from runner.analysis.basins import basin_map
+from runner.analysis.classify import run_forced
+from runner.analysis.forced.fmu_periods import fmu_integrate_periods
+from runner.analysis.forced.fmu_sweeps import (fmu_amplitude_sweep, fmu_basin_map, fmu_frequency_sweep,
+                                               fmu_run_forced)
+from runner.analysis.forced.phase_integration import integrate_periods
+from runner.analysis.forced.sweep import amplitude_sweep, frequency_sweep
+from runner.kinds.frequency_sweep import hysteresis_interval, jump_frequencies
+
+# Figs. 4.11-4.12 of the thesis: tau1 in the normalised Ch. 4 form, T0 = 5.5, from (1.8, 0)
+FIG4_11_12 = PendulumJoint(1.0, 0.0295, PolynomialTorque(1.8356288902, 2.5743876963), Gravity("off"),
+                           Harmonic(5.5, np.array([2.1, 1.85]), 0.0))
+# a hardening Duffing oscillator with one clear hysteresis loop inside 0.8-4.5 rad/s
+HARDENING = PendulumJoint(1.0, 0.1, PolynomialTorque(1.0, 1.0), Gravity("off"), Harmonic(1.0, 1.0, 0.0))
+SWEEP = dict(settle_periods=300, measure_periods=4, steps_per_period=48, initial_settle_periods=300,
+             settle_tol=1e-8, check_every=5, predictor=True)
+
+
+@pytest.fixture(scope="module")
+def fmus(tmp_path_factory):
+    """The built FMUs, also placed where the ``fmu``/``fmu_py`` backends look (the session's FMU cache)."""
+    from runner.backends.fmu import FMU_FILES, cache_dir
+
+    built = built_fmus(tmp_path_factory)
+    cache_dir().mkdir(parents=True, exist_ok=True)
+    for kind, name in FMU_FILES.items():
+        if kind in built and not (cache_dir() / name).exists():
+            shutil.copy(built[kind], cache_dir() / name)
+    return built
+
+
+def test_periods_of_a_batch_equal_native_rk4(fmus):
+    native = integrate_periods(FIG4_11_12, np.array([1.8, 0.0]), 20, 64, sample_every=8)
+    fmu = fmu_integrate_periods(FIG4_11_12, np.array([1.8, 0.0]), 20, 64, sample_every=8, fmu=fmus["c"])
+    assert fmu.y.shape == native.y.shape == (161, 2, 2)
+    np.testing.assert_allclose(fmu.tau, native.tau, rtol=0, atol=1e-12)
+    assert np.max(np.abs(fmu.y - native.y)) < 1e-10 * np.max(np.abs(native.y))
+
+
+def test_forced_periods_equal_native_on_period1_and_period3_cases(fmus):
+    """Fig. 4.11 (w = 2.1: period 1) and Fig. 4.12 (w = 1.85: period 3 on RK4 at 128 steps per period)."""
+    args = (np.array([1.8, 0.0]), 300, 64, 128, 16, 1e-6)
+    native = run_forced(FIG4_11_12, *args, lyapunov_periods=0, sample_every=128)
+    fmu = fmu_run_forced(FIG4_11_12, *args, sample_every=128, fmu=fmus["c"])
+    assert [p.period for p in native.periods] == [1, 3]
+    assert [p.period for p in fmu.periods] == [1, 3]
+    assert fmu.settled_at == native.settled_at
+    size = np.max(np.ptp(native.window.y, axis=0))
+    assert np.max(np.abs(fmu.window.y - native.window.y)) < 1e-8 * size
+    assert fmu.lyapunov is None and fmu.lyapunov_method == "none"
+
+
+def test_hardening_frequency_sweep_through_the_c_fmu_equals_native(fmus):
+    w = np.linspace(0.8, 4.5, 12)
+    native = frequency_sweep(HARDENING, w, **SWEEP)
+    fmu = fmu_frequency_sweep(HARDENING, w, fmu=fmus["c"], **SWEEP)
+    jumps = jump_frequencies(w, native.up.amplitude, native.down.amplitude, 0.05)
+    assert np.all(np.isfinite(jumps))  # both jumps inside the grid: the comparison below includes them
+    assert jump_frequencies(w, fmu.up.amplitude, fmu.down.amplitude, 0.05) == jumps
+    island = hysteresis_interval(w, native.up.amplitude, native.down.amplitude, 0.05)
+    np.testing.assert_array_equal(hysteresis_interval(w, fmu.up.amplitude, fmu.down.amplitude, 0.05), island)
+    # away from the folds: not the last point of a branch before its jump nor the first after it
+    near = {island[0] - 1, island[0], island[-1], island[-1] + 1}
+    away = np.array([i for i in range(w.size) if i not in near])
+    for d in ("up", "down"):
+        a, b = getattr(native, d).amplitude, getattr(fmu, d).amplitude
+        np.testing.assert_allclose(b[away], a[away], rtol=1e-6)
+        np.testing.assert_allclose(getattr(fmu, d).phase[away], getattr(native, d).phase[away], rtol=0, atol=1e-6)
+
+
+def test_pythonfmu_runs_a_shorter_sweep_like_native(fmus):
+    w = np.linspace(1.0, 3.0, 4)
+    kw = dict(settle_periods=80, measure_periods=2, steps_per_period=32, initial_settle_periods=80,
+              settle_tol=1e-6, check_every=5, predictor=True)
+    native = frequency_sweep(HARDENING, w, **kw)
+    fmu = fmu_frequency_sweep(HARDENING, w, fmu=fmus["py"], **kw)
+    for d in ("up", "down"):
+        np.testing.assert_allclose(getattr(fmu, d).amplitude, getattr(native, d).amplitude, rtol=1e-6)
+    np.testing.assert_array_equal(fmu.settle_periods, native.settle_periods)
+
+
+def test_amplitude_sweep_and_basins_through_the_c_fmu_match_native(fmus):
+    joint = PendulumJoint(1.0, 0.0295, PolynomialTorque(1.8356288902, 2.5743876963), Gravity("off"),
+                          Harmonic(0.0, 1.5, 0.0))
+    amps = np.array([2.0, 2.75, 4.0])
+    args = (amps, np.array([1.8, 0.0]), 64, 150, 60, 17, 8, 1e-5)
+    pts_n, per_n = amplitude_sweep(joint, *args)
+    pts_f, per_f = fmu_amplitude_sweep(joint, *args, fmu=fmus["c"])
+    np.testing.assert_array_equal(per_f, per_n)
+    assert np.max(np.abs(pts_f - pts_n)) < 1e-8 * np.max(np.abs(pts_n))
+    forced = PendulumJoint(1.0, 0.1, PolynomialTorque(1.0, 1.0), Gravity("off"), Harmonic(1.0, 2.2, 0.0))
+    grid = (np.linspace(-3, 3, 4), np.linspace(-3, 3, 3), 100, 17, 32, 4, 1e-5, 1e-3, 1e3)
+    nat = basin_map(forced, *grid)
+    fmu = fmu_basin_map(forced, *grid, fmu=fmus["c"])
+    np.testing.assert_array_equal(fmu.labels, nat.labels)
+    assert len(nat.attractors) == 2  # the two branches of the hysteresis loop at 2.2 rad/s
+    assert [a.period for a in fmu.attractors] == [a.period for a in nat.attractors]
