@@ -112,3 +112,59 @@ def test_amplitude_sweep_and_basins_through_the_c_fmu_match_native(fmus):
     np.testing.assert_array_equal(fmu.labels, nat.labels)
     assert len(nat.attractors) == 2  # the two branches of the hysteresis loop at 2.2 rad/s
     assert [a.period for a in fmu.attractors] == [a.period for a in nat.attractors]
+
+
+FORCED_STUDY = """\
+name: {name}
+kind: forced_response
+model:
+  inertia: 1.0
+  damping: 0.0295
+  torque: {{law: polynomial, a: 1.8356288902, y: 2.5743876963}}
+  gravity: {{mode: off}}
+forcing: {{amplitude: 5.5, frequency: 2.1}}
+initial: {{theta: 1.8, omega: 0.0}}
+integration: {{steps_per_period: 128, transient_periods: 300, window_periods: 33, max_period: 16, lyapunov_periods: 20,
+               samples_per_period: 16}}
+sweep:
+  parameters:
+    forcing.frequency: [2.1, 1.85]
+"""
+SWEEP_STUDY = """\
+name: {name}
+kind: frequency_sweep
+model:
+  inertia: 1.0
+  damping: 0.1
+  torque: {{law: polynomial, a: 1.0, y: 1.0}}
+  gravity: {{mode: off}}
+forcing: {{amplitude: 1.0}}
+frequencies: {{start: 0.8, stop: 4.5, num: 8}}
+integration: {{steps_per_period: 32, settle_periods: 200, initial_settle_periods: 200, settle_tol: 1.0e-7,
+               measure_periods: 2, shoot: false}}
+hbm: {{one_term: false}}
+"""
+
+
+@pytest.mark.parametrize("text", [FORCED_STUDY, SWEEP_STUDY], ids=["forced_response", "frequency_sweep"])
+def test_cjoint_run_backend_fmu_gives_the_native_manifest(fmus, write_study, tmp_path, text):
+    import pandas as pd
+
+    from runner.cli import main
+
+    frames = {}
+    for backend in ("native", "fmu"):
+        path = write_study(text.format(name=f"s_{backend}"), f"s_{backend}.yaml")
+        assert main(["run", str(path), "--out", str(tmp_path / "out"), "-q", "--workers", "1",
+                     "--backend", backend]) == 0
+        frames[backend] = m = pd.read_parquet(tmp_path / "out" / f"s_{backend}" / "cases.parquet")
+        assert (m["status"] == "ok").all(), m["error"].tolist()
+    nat, fmu = frames["native"], frames["fmu"]
+    if "response" in nat:
+        assert list(fmu["response"]) == list(nat["response"]) == ["period-1", "period-3"]
+        np.testing.assert_allclose(fmu["amplitude"], nat["amplitude"], rtol=1e-8)
+        assert fmu["lyapunov_exponent"].isna().all() and fmu["lyapunov_note"].str.contains("tangent").all()
+    else:
+        for col in ("amplitude_max_up", "amplitude_max_down", "jump_frequency_up", "jump_frequency_down"):
+            np.testing.assert_allclose(fmu[col], nat[col], rtol=1e-6)
+        assert np.isfinite(nat["jump_frequency_up"]).all() and np.isfinite(nat["jump_frequency_down"]).all()
