@@ -56,9 +56,10 @@ def test_every_kind_declares_known_backends_and_has_its_figures():
 
 def test_check_backend_names_the_kind_and_the_backend():
     check_backend("free_vibration", "fmu_py")
-    check_backend("frequency_sweep", None)  # None: the kind's own choice
-    with pytest.raises(UnsupportedBackend, match="'frequency_sweep'.*'fmu'"):
-        check_backend(get_kind("frequency_sweep"), "fmu")
+    check_backend("frequency_sweep", "fmu")  # the forced kinds run on the FMUs too
+    check_backend("backbone", None)  # None: the kind's own choice
+    with pytest.raises(UnsupportedBackend, match="'backbone'.*'fmu'"):
+        check_backend(get_kind("backbone"), "fmu")
 
 
 def test_a_study_files_own_backend_is_checked_too(write_study):

@@ -1,0 +1,36 @@
+"""Figures of the backend comparison: the largest relative difference of each quantity from the reference backend."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..store import StoredStudy
+from . import plots
+from .common import pyplot, save_figure, title_of
+
+
+@plots("backend_comparison")
+def plot_backend_comparison(stored: StoredStudy) -> list[Path]:
+    """One bar chart per case: rdiff_<quantity> on a log scale (zero, an exact match, drawn at the axis floor)."""
+    plt = pyplot()
+    paths = []
+    for row, _frame, _units in stored.ok_cases():
+        names = sorted(k for k in row if k.startswith("rdiff_") and np.isfinite(row[k]))
+        if not names:
+            continue
+        values = np.array([float(row[k]) for k in names])
+        floor = 1e-17
+        fig, ax = plt.subplots(figsize=(8, 0.22 * len(names) + 1.6), constrained_layout=True)
+        ax.barh([n[len("rdiff_"):] for n in names], np.maximum(values, floor), left=floor, color="C0")
+        ax.set_xscale("log")
+        ax.set_xlim(floor, max(1.0, float(values.max()) * 2))
+        ax.set_xlabel("largest relative difference from the reference backend [1]")
+        ax.tick_params(axis="y", labelsize=7)
+        ax.grid(True, axis="x", alpha=0.3)
+        ax.set_title(f"{title_of(stored)}\nworst: {row.get('worst_quantity')} = {row.get('max_rel_diff'):.3g}",
+                     fontsize=9)
+        path = stored.store.plot_path(f"backend_comparison_case-{int(row['case']):04d}.png")
+        paths.append(save_figure(fig, path))
+    return paths
