@@ -168,3 +168,56 @@ def test_cjoint_run_backend_fmu_gives_the_native_manifest(fmus, write_study, tmp
         for col in ("amplitude_max_up", "amplitude_max_down", "jump_frequency_up", "jump_frequency_down"):
             np.testing.assert_allclose(fmu[col], nat[col], rtol=1e-6)
         assert np.isfinite(nat["jump_frequency_up"]).all() and np.isfinite(nat["jump_frequency_down"]).all()
+
+
+COMPARISON = """\
+name: {name}
+kind: backend_comparison
+backends: [native, fmu, fmu_py]
+targets:
+  - kind: forced_response
+    model: {{inertia: 1.0, damping: 0.1, torque: {{law: polynomial, a: 1.0, y: 1.0}}, gravity: {{mode: off}}}}
+    forcing: {{amplitude: 1.0, frequency: 2.2}}
+    integration: {{steps_per_period: 32, transient_periods: 60, window_periods: 17, max_period: 8,
+                   lyapunov_periods: 10, samples_per_period: 16}}
+  - kind: frequency_sweep
+    model: {{inertia: 1.0, damping: 0.1, torque: {{law: polynomial, a: 1.0, y: 1.0}}, gravity: {{mode: off}}}}
+    forcing: {{amplitude: 1.0}}
+    frequencies: {{start: 1.0, stop: 3.0, num: 3}}
+    integration: {{steps_per_period: 16, settle_periods: 40, initial_settle_periods: 40, settle_tol: 1.0e-4,
+                   measure_periods: 1, shoot: false}}
+    hbm: {{one_term: false}}
+"""
+# the reference integrates adaptively (DOP853), the FMUs by RK4 at a step of 0.05 s on a 5 rad/s oscillator:
+# a real difference of the order of 1e-4, which the comparison must see
+COARSE_FMU = """\
+name: {name}
+kind: backend_comparison
+backends: [native, fmu]
+targets:
+  - kind: free_vibration
+    model: {{inertia: 1.0, damping: 0.1, torque: {{law: polynomial, a: 25.0, y: 0.0}}, gravity: {{mode: off}}}}
+    initial: {{theta: 0.2}}
+    simulation: {{t_end: 2.0, dt: 0.05, step: 0.05}}
+"""
+
+
+def test_backend_comparison_reports_the_largest_difference_per_quantity(fmus, write_study, tmp_path):
+    import pandas as pd
+
+    from runner.cli import main
+
+    out = tmp_path / "out"
+    for name, text in (("same", COMPARISON), ("coarse", COARSE_FMU)):
+        path = write_study(text.format(name=name), f"{name}.yaml")
+        assert main(["run", str(path), "--out", str(out), "-q", "--workers", "1"]) == 0
+    same = pd.read_parquet(out / "same" / "cases.parquet").iloc[0]
+    assert same["status"] == "ok", same["error"]
+    assert same["quantities_compared"] > 20 and bool(same["labels_agree"])
+    assert same["max_rel_diff"] < 1e-6 and same["max_rel_diff_fmu_py"] < 1e-6
+    assert "lyapunov_exponent" in same["unavailable"]
+    table = pd.read_parquet(out / "same" / "cases" / "case-0000.parquet")
+    assert set(table["backend"]) == {"native", "fmu", "fmu_py"}
+    coarse = pd.read_parquet(out / "coarse" / "cases.parquet").iloc[0]
+    assert coarse["status"] == "ok", coarse["error"]
+    assert 1e-6 < coarse["max_rel_diff"] < 1e-1 and coarse["rdiff_series_theta"] > 1e-6
