@@ -64,7 +64,11 @@ def test_forced_periods_equal_native_on_period1_and_period3_cases(fmus):
     assert fmu.settled_at == native.settled_at
     size = np.max(np.ptp(native.window.y, axis=0))
     assert np.max(np.abs(fmu.window.y - native.window.y)) < 1e-8 * size
-    assert fmu.lyapunov is None and fmu.lyapunov_method == "none"
+    # the exponent from finite differences of the FMU's period map against the variational monodromy
+    native_floquet = run_forced(FIG4_11_12, *args, lyapunov_periods=10, sample_every=128).lyapunov
+    assert fmu.lyapunov_method == "floquet (finite differences)"
+    np.testing.assert_allclose(fmu.lyapunov.exponent, native_floquet.exponent, rtol=1e-5)
+    assert np.all(native_floquet.exponent < 0)
 
 
 def test_hardening_frequency_sweep_through_the_c_fmu_equals_native(fmus):
@@ -163,7 +167,8 @@ def test_cjoint_run_backend_fmu_gives_the_native_manifest(fmus, write_study, tmp
     if "response" in nat:
         assert list(fmu["response"]) == list(nat["response"]) == ["period-1", "period-3"]
         np.testing.assert_allclose(fmu["amplitude"], nat["amplitude"], rtol=1e-8)
-        assert fmu["lyapunov_exponent"].isna().all() and fmu["lyapunov_note"].str.contains("tangent").all()
+        np.testing.assert_allclose(fmu["lyapunov_exponent"], nat["lyapunov_exponent"], rtol=1e-5)
+        assert fmu["lyapunov_note"].str.contains("Floquet").all()
     else:
         for col in ("amplitude_max_up", "amplitude_max_down", "jump_frequency_up", "jump_frequency_down"):
             np.testing.assert_allclose(fmu[col], nat[col], rtol=1e-6)
@@ -178,7 +183,7 @@ targets:
   - kind: forced_response
     model: {{inertia: 1.0, damping: 0.1, torque: {{law: polynomial, a: 1.0, y: 1.0}}, gravity: {{mode: off}}}}
     forcing: {{amplitude: 1.0, frequency: 2.2}}
-    integration: {{steps_per_period: 32, transient_periods: 60, window_periods: 17, max_period: 8,
+    integration: {{steps_per_period: 32, transient_periods: 60, window_periods: 17, max_period: 8, period_rtol: 1.0e-3,
                    lyapunov_periods: 10, samples_per_period: 16}}
   - kind: frequency_sweep
     model: {{inertia: 1.0, damping: 0.1, torque: {{law: polynomial, a: 1.0, y: 1.0}}, gravity: {{mode: off}}}}
@@ -215,7 +220,7 @@ def test_backend_comparison_reports_the_largest_difference_per_quantity(fmus, wr
     assert same["status"] == "ok", same["error"]
     assert same["quantities_compared"] > 20 and bool(same["labels_agree"])
     assert same["max_rel_diff"] < 1e-6 and same["max_rel_diff_fmu_py"] < 1e-6
-    assert "lyapunov_exponent" in same["unavailable"]
+    assert same["rdiff_lyapunov_exponent"] < 1e-5  # period 1 at 2.2 rad/s: Floquet by differences on the FMUs
     table = pd.read_parquet(out / "same" / "cases" / "case-0000.parquet")
     assert set(table["backend"]) == {"native", "fmu", "fmu_py"}
     coarse = pd.read_parquet(out / "coarse" / "cases.parquet").iloc[0]

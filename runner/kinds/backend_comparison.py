@@ -29,8 +29,10 @@ SKIPPED = ("_note", "lyapunov_method")  # words that say how a backend computed,
 
 
 def _not_given(result: CaseResult, quantity: str) -> bool:
-    """A quantity the backend says it cannot compute (an FMU: the Lyapunov products, with its lyapunov_note)."""
-    return "lyapunov_note" in result.scalars and (quantity.startswith("lyapunov") or quantity == "chaotic")
+    """A Lyapunov product of a backend that gave no exponent (an FMU on a case that is not periodic)."""
+    exponent = result.scalars.get("lyapunov_exponent")
+    missing = exponent is None or (_numeric(exponent) and not np.isfinite(exponent))
+    return missing and (quantity.startswith("lyapunov") or quantity == "chaotic")
 
 
 class BackendComparisonStudy(StudyBase):

@@ -164,7 +164,7 @@ class ForcedResponse(BatchedKind):
             run = fmu_run_forced(stack(joints) if len(joints) > 1 else joints[0], initial_states(cases),
                                  spec.transient_periods, spec.window_periods, spec.steps_per_period, spec.max_period,
                                  spec.period_rtol, spec.steps_per_period // spec.samples_per_period,
-                                 fmu_periods.fmu_of(backend))
+                                 fmu_periods.fmu_of(backend), floquet=spec.lyapunov_periods > 0)
         else:
             run = run_forced_cases(cases, joints, spec)
         out: list[CaseResult | Exception] = []
@@ -172,7 +172,7 @@ class ForcedResponse(BatchedKind):
             try:
                 scalars = forced_scalars(run, lane, case.forcing.phase, spec)
                 if fmu_periods.is_fmu(backend):
-                    scalars.put("lyapunov_note", fmu_periods.LYAPUNOV_NOTE)
+                    scalars.put("lyapunov_note", fmu_periods.lyapunov_note(run.lyapunov))
                 traj = forced_series(joint, run, lane, spec.samples_per_period)
                 out.append(CaseResult.of(traj, scalars))
             except Exception as exc:  # one lane's failure is its own

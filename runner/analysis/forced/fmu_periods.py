@@ -33,8 +33,14 @@ FMU_BACKENDS = {"fmu": "c", "fmu_py": "py"}
 # and the rounding of a long run's span (t + h) - t must not add one
 STEP_MARGIN = 1e-9
 LYAPUNOV_NOTE = ("an FMU gives no tangent dynamics (no directional derivatives in the FMI 2 co-simulation "
-                 "interface): no Lyapunov exponent")
+                 "interface): no running Lyapunov exponent, only the Floquet one of periodic cases")
+FLOQUET_NOTE = "exponent from Floquet multipliers of the FMU's period map by central differences (no tangent dynamics)"
 SHOOT_NOTE = "Newton shooting needs the tangent dynamics, which an FMU does not give: settled by integration only"
+
+
+def lyapunov_note(estimate) -> str:
+    """What the lyapunov_* scalars of an FMU case are: a finite-difference Floquet exponent, or nothing."""
+    return FLOQUET_NOTE if estimate is not None else LYAPUNOV_NOTE
 
 
 def is_fmu(backend: str | None) -> bool:

@@ -10,7 +10,7 @@ is by integration alone, to the same adaptive criterion).
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import fields, replace
 
 import numpy as np
 
@@ -18,17 +18,77 @@ from fmu_src.model import PendulumJoint
 
 from ..basins import DIVERGED, NOT_PERIODIC, Attractor, Basins
 from ..classify import ForcedRun
+from ..lyapunov import LyapunovEstimate
 from .fmu_periods import FmuLanes
 from .measures import measure_trajectory
-from .phase_integration import batch_shape, broadcast_state
+from .phase_integration import TWO_PI, batch_shape, broadcast_state
 from .poincare import scaled_strobe, settle_residual, stroboscopic_period
 from .sweep import PREDICTOR_REACH, FrequencySweep, SweepDirection, paired_forcing
 
 
+FD_STEP = 1e-6  # central-difference step of the period map, relative to the attractor size
+
+
+def fd_floquet_exponent(joint: PendulumJoint, y_end: np.ndarray, periods: np.ndarray, scales: np.ndarray,
+                        steps_per_period: int, fmu: str = "c") -> LyapunovEstimate:
+    """Largest Lyapunov exponent of periodic orbits from Floquet multipliers of the FMU's period map.
+
+    An FMU has no tangent dynamics, but its p-period map P can be differentiated by central
+    differences: M e_i = (P(y + d e_i) - P(y - d e_i)) / 2d with d = FD_STEP times the orbit's
+    size (theta' scaled by w), error O(d^2) against the variational monodromy. Then
+    ln max|mu| / (p T), as ``floquet_exponent``. ``y_end`` (2, *batch) on orbits of ``periods``.
+    """
+    shape = batch_shape(joint)
+    if len(shape) > 1:
+        raise ValueError("fd_floquet_exponent takes a scalar joint or one axis of cases")
+    y = broadcast_state(y_end, shape).reshape(2, -1)
+    n = y.shape[1]
+    p = np.broadcast_to(np.asarray(periods, dtype=int), shape).reshape(-1)
+    w = np.broadcast_to(np.asarray(joint.forcing.frequency, float), shape).reshape(-1)
+    size = FD_STEP * np.broadcast_to(scales, shape).reshape(-1)
+    d = np.stack([size, size * w])  # (2, n): theta and theta' steps, theta' scaled by w
+    e = np.eye(2)[:, :, None]
+    starts = np.concatenate([y + e[i] * d[i] * s for i in range(2) for s in (1.0, -1.0)], axis=1)  # (2, 4n)
+    lanes_joint = joint if shape else replace(joint, forcing=replace(joint.forcing,
+                                                                     amplitude=np.array([joint.forcing.amplitude])))
+    ends = np.full_like(starts, np.nan)
+    with np.errstate(over="ignore", invalid="ignore"), \
+            FmuLanes(_tile_lanes(lanes_joint, 4), starts, steps_per_period, fmu) as lanes:
+        for k in range(1, int(p.max()) + 1):
+            lanes.advance(1, steps_per_period)
+            hit = np.tile(p == k, 4)
+            ends[:, hit] = lanes.state.reshape(2, -1)[:, hit]
+    mu = np.full(n, np.nan)
+    for j in range(n):
+        plus1, minus1, plus2, minus2 = (ends[:, m * n + j] for m in range(4))
+        mat = np.stack([(plus1 - minus1) / (2 * d[0, j]), (plus2 - minus2) / (2 * d[1, j])], axis=1)
+        if np.all(np.isfinite(mat)):
+            mu[j] = np.max(np.abs(np.linalg.eigvals(mat)))
+    exponent = (np.log(mu) / (p * TWO_PI / w)).reshape(shape)
+    return LyapunovEstimate(exponent=exponent, spread=np.zeros_like(exponent), converged=np.isfinite(exponent),
+                            running=exponent[None], final_state=broadcast_state(y_end, shape))
+
+
+def _tile_lanes(joint: PendulumJoint, times: int) -> PendulumJoint:
+    """The batched joint (one axis of lanes) repeated ``times`` along that axis."""
+    def tile(v):
+        a = np.asarray(v)
+        return np.tile(a, times) if a.ndim else v
+
+    def fields_of(obj):
+        return replace(obj, **{f.name: tile(getattr(obj, f.name)) for f in fields(obj)
+                               if isinstance(getattr(obj, f.name), (np.ndarray,))})
+
+    return replace(fields_of(joint), torque=fields_of(joint.torque), gravity=fields_of(joint.gravity),
+                   forcing=fields_of(joint.forcing))
+
+
 def fmu_run_forced(joint: PendulumJoint, y0: np.ndarray, transient_periods: int, window_periods: int,
                    steps_per_period: int, max_period: int, rtol: float, sample_every: int = 1,
-                   fmu: str = "c") -> ForcedRun:
-    """``run_forced`` without the Lyapunov run: transient (sampled every ``sample_every``), window, periods."""
+                   fmu: str = "c", floquet: bool = True) -> ForcedRun:
+    """``run_forced`` on the FMU: transient (sampled every ``sample_every``), window, periods; with ``floquet``
+    and every case periodic, the exponent from finite-difference Floquet multipliers (``fd_floquet_exponent``),
+    else none (the running Benettin estimate needs the tangent dynamics)."""
     if window_periods < 2 * max_period + 1:
         raise ValueError(f"window_periods must be >= 2 max_period + 1 = {2 * max_period + 1}")
     spp = steps_per_period
@@ -45,6 +105,11 @@ def fmu_run_forced(joint: PendulumJoint, y0: np.ndarray, transient_periods: int,
         res = stroboscopic_period(strobe[:, :, j], scale, max_period, rtol)
         periods.append(res)
         settled.append(None if res.period is None else _first_repeat(history[:, :, j], res.period, rtol * res.scale))
+    found = [r.period for r in periods]
+    if floquet and all(found):
+        scales = np.array([r.scale for r in periods]).reshape(batch_shape(joint))
+        lyap = fd_floquet_exponent(joint, window.y[-1], np.array(found).reshape(scales.shape), scales, spp, fmu)
+        return ForcedRun(transient, window, periods, settled, lyap, spp, "floquet (finite differences)")
     return ForcedRun(transient, window, periods, settled, None, spp, "none")
 
 
