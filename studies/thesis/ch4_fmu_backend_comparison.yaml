@@ -11,7 +11,8 @@ notes: >
   The targets are the thesis studies ch4_fig4_7_jump_tau1 and ch4_fig4_11_12_vary_omega with two
   changes that make the comparison one of backends, not of settling: the sweep settles to 1e-6
   without Newton shooting (an FMU gives no tangent dynamics, so it settles by integration only), and the
-  forced cases run no Lyapunov exponent on the FMU (NaN there, listed as unavailable).
+  forced cases' exponents on the FMU are Floquet exponents from central differences of its period map
+  (both cases are periodic on RK4 at 128 steps per period: w = 1.85 is period 3, not chaos).
   The FMU's internal step is the native T / steps_per_period, so both run the same RK4.
 backends: [native, fmu]
 targets:
