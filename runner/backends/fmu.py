@@ -244,8 +244,7 @@ class FmuInstance:
         self._call("reset")
 
     def get_state(self, previous=None):
-        """A snapshot of the whole instance (fmi2GetFMUstate); ``previous``, a snapshot of this
-        instance, is freed after the new one is taken."""
+        """A snapshot of the whole instance (fmi2GetFMUstate); ``previous`` (one of this instance's) is freed."""
         state = self._call("getFMUstate")
         if previous is not None:
             self.free_state(previous)
