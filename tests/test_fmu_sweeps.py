@@ -226,3 +226,18 @@ def test_backend_comparison_reports_the_largest_difference_per_quantity(fmus, wr
     coarse = pd.read_parquet(out / "coarse" / "cases.parquet").iloc[0]
     assert coarse["status"] == "ok", coarse["error"]
     assert 1e-6 < coarse["max_rel_diff"] < 1e-1 and coarse["rdiff_series_theta"] > 1e-6
+
+
+@pytest.mark.slow
+def test_thesis_fmu_comparison_study_passes_its_claims(fmus, tmp_path):
+    import json
+
+    from runner.cli import main
+    from runner.paths import ROOT
+
+    out = tmp_path / "out"
+    study = ROOT / "studies" / "thesis" / "ch4_fmu_backend_comparison.yaml"
+    assert main(["run", str(study), "--out", str(out), "-q", "--workers", "1"]) == 0
+    verdicts = json.loads((out / "ch4_fmu_backend_comparison" / "verdicts.json").read_text())
+    assert {c["claim"]: c["verdict"] for c in verdicts["claims"]} == {"fmu_equals_native": "pass",
+                                                                      "fmu_labels_equal_native": "pass"}
