@@ -2,7 +2,9 @@
 
 I th'' + B th' + G(th) + tau(th) = 0 from a given initial state. Derived scalars: the
 largest |theta|, the final state, the energy drift (a check for undamped cases) and the
-mean period between upward zero crossings of theta (or of theta minus its final value).
+mean period between upward crossings of theta through the equilibrium the record oscillates
+about (``static_equilibrium``: a stable root of tau(theta) + G(theta) = 0 of the model, 0 for
+the symmetric laws), each crossing read from the cubic Hermite through (theta, omega).
 With ``reference_solution: true`` each case is also integrated with DOP853 at tight
 tolerances, and the largest |theta - theta_ref| is recorded: the measure behind "RK4 and
 the adaptive solver match closely" (thesis Fig. 3.2).
@@ -15,8 +17,11 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from fmu_src.model import can_stack
+from scipy.optimize import brentq
 
+from fmu_src.model import PendulumJoint, can_stack, restoring, tangent_stiffness
+
+from ..analysis.sampled import hermite_crossings, refined_max_abs
 from ..backends import SolverOptions, get_backend
 from ..backends.native import simulate_batch
 from ..study.schema import JointSpec, SimulationSpec, StateSpec, StudyBase
@@ -38,15 +43,38 @@ class FreeVibrationStudy(StudyBase):
 REFERENCE_OPTIONS = dict(method="dop853", rtol=1e-12, atol=1e-14)
 
 
-def mean_period(t: np.ndarray, x: np.ndarray) -> float:
-    """Mean spacing of upward crossings of x through its final value (NaN when < 2 crossings)."""
-    centred = x - x[-1]
-    up = np.flatnonzero((centred[:-1] < 0) & (centred[1:] >= 0))
-    if len(up) < 2:
+def static_equilibrium(joint: PendulumJoint, theta: np.ndarray) -> float:
+    """The stable equilibrium the record oscillates about: a root of tau + G = 0 with positive slope.
+
+    Roots are bracketed on the range the record spans (sign changes of the restoring torque
+    on a fine grid, refined by brentq); of the stable ones, the one nearest the final angle
+    (where a damped record ends) is taken. Measuring crossings about the final sample
+    instead biases the period of a decaying record (the level drifts with the envelope).
+    Without a stable root in range, the final angle is used.
+    """
+    lo, hi = float(np.min(theta)), float(np.max(theta))
+    grid = np.linspace(lo, hi, 4001) if hi > lo else np.array([lo])
+    f = restoring(joint, grid)
+    roots = [float(g) for g, v in zip(grid, f) if v == 0.0]
+    for i in np.flatnonzero(np.sign(f[:-1]) * np.sign(f[1:]) < 0):
+        roots.append(brentq(lambda th: float(restoring(joint, th)), grid[i], grid[i + 1], xtol=1e-15, rtol=1e-15))
+    stable = [r for r in roots if float(tangent_stiffness(joint, np.array(r))) > 0]
+    if not stable:
+        return float(theta[-1])
+    return min(stable, key=lambda r: abs(r - float(theta[-1])))
+
+
+def mean_period(t: np.ndarray, x: np.ndarray, dx: np.ndarray, level: float) -> float:
+    """Mean spacing of upward crossings of x through ``level`` (NaN when < 2 crossings).
+
+    Crossings are read from the cubic Hermite through (x, dx) (runner.analysis.sampled):
+    fourth-order in the output interval, so a linear damped record gives 2 pi / w_d to
+    ~1e-9 relative at 100 samples per period (its crossings of 0 are exactly pi / w_d apart).
+    """
+    tc = hermite_crossings(t, x, dx, level)
+    if tc.size < 2:
         return float("nan")
-    # linear interpolation of the crossing instants
-    tc = t[up] - centred[up] * (t[up + 1] - t[up]) / (centred[up + 1] - centred[up])
-    return float(np.mean(np.diff(tc)))
+    return float((tc[-1] - tc[0]) / (tc.size - 1))
 
 
 @register_kind
@@ -77,10 +105,12 @@ class FreeVibration(Kind):
     def _result(self, case: FreeVibrationStudy, traj) -> CaseResult:
         theta, energy = traj["theta"], traj.columns.get("energy")
         s = Scalars()
-        s.put("theta_max_abs", float(np.max(np.abs(theta))), "rad")
+        s.put("theta_max_abs", refined_max_abs(traj.time, theta, traj["omega"]), "rad")  # read between samples
         s.put("theta_final", float(theta[-1]), "rad")
         s.put("omega_final", float(traj["omega"][-1]), "rad/s")
-        s.put("period_mean", mean_period(traj.time, theta), "s")
+        level = static_equilibrium(pendulum(case.model), theta)
+        s.put("theta_equilibrium", level, "rad")
+        s.put("period_mean", mean_period(traj.time, theta, traj["omega"], level), "s")
         if case.reference_solution:
             grid, options = grid_and_options(case.simulation)
             ref = get_backend("native").simulate(pendulum(case.model), initial_state(case.initial), grid,

@@ -30,6 +30,7 @@ from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
 from ..analysis import hbm
 from ..analysis.forced.sweep import frequency_sweep
 from ..analysis.power import invert_torque
+from ..analysis.sampled import refined_extreme, refined_max_abs
 from ..backends import Trajectory, get_backend
 from ..study.quantities import Q
 from ..study.schema import SimulationSpec, Strict, StudyBase
@@ -117,13 +118,19 @@ def equivalent_oscillator(spec: ActuatorSpec, amplitude: float) -> PendulumJoint
                          forcing=Harmonic(amplitude * ip / (im + ip)))
 
 
-def _error_summary(t: np.ndarray, e: np.ndarray, period: float | None) -> tuple[dict, dict]:
-    """Extremes of e, its final value, and its mean and half peak-to-peak over the last period (or last 10 %)."""
+def _error_summary(t: np.ndarray, e: np.ndarray, de: np.ndarray, period: float | None) -> tuple[dict, dict]:
+    """Extremes of e, its final value, and its mean and half peak-to-peak over the last period (or last 10 %).
+
+    error_max and error_min are read between the samples: the cubic Hermite through
+    (e, e') on the two intervals beside the extreme sample, its stationary point
+    (runner.analysis.sampled.refined_extreme). At a 2 ms output the largest sample misses
+    the start overshoot by ~3e-3 rad; the cubic is fourth-order in the output interval.
+    """
     span = period if period and period < (t[-1] - t[0]) / 2 else 0.1 * (t[-1] - t[0])
     tail = e[t >= t[-1] - span]
     amplitude = 0.5 * float(tail.max() - tail.min())
     oscillates = amplitude > 1e-9 * float(np.max(np.abs(e)))  # else the ratio is rounding noise
-    scalars = {"error_max": float(e.max()), "error_min": float(e.min()), "error_final": float(e[-1]),
+    scalars = {"error_max": refined_extreme(t, e, de)[0], "error_min": refined_extreme(t, e, de, largest=False)[0], "error_final": float(e[-1]),
                "error_mean_tail": float(tail.mean()), "error_amplitude_tail": amplitude,
                "error_mean_over_amplitude": float(tail.mean()) / amplitude if oscillates else float("nan")}
     units = {k: "rad" for k in scalars}
@@ -173,10 +180,10 @@ class SeaDynamics(Kind):
         traj.units["motor_torque"] = "N*m"
         mt = case.motor_torque
         period = 2 * np.pi / mt.frequency if mt.type == "harmonic" and mt.frequency > 0 else None
-        scalars, units = _error_summary(traj.time, traj["error"], period)
-        if case.form == "two_inertia":
-            scalars["theta_max_abs"] = float(np.max(np.abs(traj["theta"])))
-            scalars["theta_motor_max_abs"] = float(np.max(np.abs(traj["theta_motor"])))
+        scalars, units = _error_summary(traj.time, traj["error"], traj["error_rate"], period)
+        if case.form == "two_inertia":  # |x| extremes, refined like the error's
+            scalars["theta_max_abs"] = refined_max_abs(traj.time, traj["theta"], traj["omega"])
+            scalars["theta_motor_max_abs"] = refined_max_abs(traj.time, traj["theta_motor"], traj["omega_motor"])
             units.update(theta_max_abs="rad", theta_motor_max_abs="rad")
         if mt.type != "harmonic" and case.actuator.gravity.mode == "off":
             # static error of a constant torque: (I_m + I_p) tau(e) = I_p T_m on both forms
