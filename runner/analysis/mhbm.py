@@ -165,18 +165,25 @@ class Branch:
     folds: list[Fold]
     harmonics: int
     stopped: str  # why the continuation ended
+    # frequencies [rad/s] where Newton failed (the step fell below ds_min, or no start) and the continuation was
+    # restarted past them; the points on either side of a gap are not joined (no fold is read across one)
+    gaps: tuple[float, ...] = ()
 
 
 def continue_branch(joint: PendulumJoint, omega_start: float, omega_end: float, harmonics: int = 5,
                     n_time: int | None = None, ds: float = 0.01, ds_min: float = 1e-7, ds_max: float = 0.05,
                     amplitude_scale: float = 1.0, max_points: int = 5000, max_amplitude: float = np.inf,
-                    stability: bool = True, floquet_steps: int = 256, newton_tol: float = 1e-11) -> Branch:
+                    stability: bool = True, floquet_steps: int = 256, newton_tol: float = 1e-11,
+                    gap_step: float = 0.01, max_gaps: int = 8) -> Branch:
     """Follow the periodic solutions from omega_start towards omega_end through any turning points.
 
     Arclength is measured in scaled variables (z / amplitude_scale, w / |omega_end - omega_start|),
     so ds is a fraction of the frequency span. The branch ends when w leaves the interval
-    between the two frequencies, the amplitude exceeds ``max_amplitude`` (e.g. escape over a
-    softening barrier), or the step falls below ds_min.
+    between the two frequencies or the amplitude exceeds ``max_amplitude`` (e.g. escape over a
+    softening barrier). Where Newton fails (the step falls below ds_min) the frequency is
+    recorded in ``gaps`` and the continuation restarts ``gap_step`` of the span further on
+    in its direction of travel (at most ``max_gaps`` times), so one bad frequency does not
+    end the branch.
     """
     hb = HarmonicBalance(joint, harmonics, n_time)
     span = abs(omega_end - omega_start)
@@ -185,19 +192,37 @@ def continue_branch(joint: PendulumJoint, omega_start: float, omega_end: float, 
     scale = np.concatenate([np.full(hb.n, float(amplitude_scale)), [span]])
     lo, hi = sorted((omega_start, omega_end))
     direction = np.sign(omega_end - omega_start)
+    gaps: list[float] = []
+    breaks: set[int] = set()  # indices of points that start a new segment after a gap
 
-    z0 = hb.solve(omega_start)
-    Y = np.concatenate([z0, [omega_start]]) / scale
+    start = _restart(hb, omega_start, None, direction, span, lo, hi, gaps, max_gaps)
+    if start is None:
+        raise RuntimeError(f"harmonic balance found no solution from w = {omega_start} to {omega_end} "
+                           f"(tried {len(gaps)} frequencies)")
+    Y = np.concatenate([start[0], [start[1]]]) / scale
     tangent = _tangent(hb, Y, scale, None, direction)
     points, tangents = [Y], [tangent]
     stopped = "max_points"
+    ds0 = ds
     while len(points) < max_points:
         Y_new = _correct(hb, Y + ds * tangent, tangent, scale, newton_tol)
         if Y_new is None:
             ds *= 0.5
-            if ds < ds_min:
-                stopped = "step below ds_min"
-                break
+            if ds < ds_min:  # a gap: record it and restart the continuation past it, in its direction of travel
+                w_fail = float(Y[-1] * scale[-1])
+                gaps.append(w_fail)
+                heading = np.sign(tangent[-1]) or direction
+                restart = _restart(hb, w_fail + heading * gap_step * span, Y[:-1] * scale[:-1], heading, span,
+                                   lo, hi, gaps, max_gaps)
+                if restart is None:
+                    stopped = "step below ds_min"
+                    break
+                Y = np.concatenate([restart[0], [restart[1]]]) / scale
+                tangent = _tangent(hb, Y, scale, np.eye(Y.size)[-1] * heading, heading)
+                breaks.add(len(points))
+                points.append(Y)
+                tangents.append(tangent)
+                ds = ds0
             continue
         Y_new, iters = Y_new
         t_new = _tangent(hb, Y_new, scale, tangent, direction)
@@ -216,7 +241,8 @@ def continue_branch(joint: PendulumJoint, omega_start: float, omega_end: float, 
     arr = np.array(points) * scale
     tan = np.array(tangents)
     z, w = arr[:, :-1], arr[:, -1]
-    folds = [_refine_fold(hb, arr[i], arr[i + 1]) for i in np.nonzero(np.diff(np.sign(tan[:, -1])) != 0)[0]]
+    folds = [_refine_fold(hb, arr[i], arr[i + 1]) for i in np.nonzero(np.diff(np.sign(tan[:, -1])) != 0)[0]
+             if i + 1 not in breaks]
     if stability:
         mult = hb.floquet_multipliers(z, w, floquet_steps)
         stable = np.max(np.abs(mult), axis=1) < 1.0
@@ -225,7 +251,29 @@ def continue_branch(joint: PendulumJoint, omega_start: float, omega_end: float, 
         stable = np.zeros(w.size, dtype=bool)
     return Branch(omega=w, coefficients=z, amplitude=0.5 * np.ptp(hb.signal(z), axis=1),
                   first_harmonic=np.hypot(z[:, 1], z[:, 2]), phase=np.arctan2(z[:, 2], z[:, 1]), stable=stable,
-                  multipliers=mult, tangent_omega=tan[:, -1], folds=folds, harmonics=hb.H, stopped=stopped)
+                  multipliers=mult, tangent_omega=tan[:, -1], folds=folds, harmonics=hb.H, stopped=stopped,
+                  gaps=tuple(gaps))
+
+
+def _restart(hb: HarmonicBalance, w: float, guess: np.ndarray | None, heading: float, span: float, lo: float,
+             hi: float, gaps: list[float], max_gaps: int) -> tuple[np.ndarray, float] | None:
+    """A balanced solution at w, or further on in the heading's direction (each failed frequency is a gap).
+
+    Newton from ``guess`` first (the last point before the gap: the same branch), then the
+    homotopy from the linear response. None once w leaves [lo, hi] or ``max_gaps`` are used.
+    """
+    step = abs(w - gaps[-1]) if gaps else 0.01 * span
+    while lo - 1e-12 * span <= w <= hi + 1e-12 * span and len(gaps) <= max_gaps:
+        for g in ([guess] if guess is not None else []) + [None]:
+            try:
+                z = hb.solve(w, g)
+            except (RuntimeError, np.linalg.LinAlgError):
+                continue
+            if np.all(np.isfinite(z)):
+                return z, float(w)
+        gaps.append(float(w))
+        w += heading * max(step, 0.01 * span)
+    return None
 
 
 def _augmented_jacobian(hb: HarmonicBalance, Y: np.ndarray, scale: np.ndarray) -> np.ndarray:

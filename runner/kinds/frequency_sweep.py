@@ -34,6 +34,7 @@ from fmu_src.model import (
 )
 
 from ..analysis import hbm
+from ..analysis.forced.jumps import DEFAULT_RESOLUTION, refine_jump
 from ..analysis.forced.sweep import FrequencySweep, frequency_sweep
 from ..backends.base import Trajectory
 from ..study.quantities import Q
@@ -109,6 +110,10 @@ class FrequencySweepStudy(StudyBase):
                                                            "as hardening / softening")
     probes: list[Q("rad/s", "frequency at which both sweeps' amplitudes are reported", gt=0)] = Field(
         default_factory=list, max_length=8)
+    jump_resolution: Q("rad/s", "width to which each detected jump is bracketed past the grid (bisection in w, "
+                       "state carried)", gt=0) = DEFAULT_RESOLUTION
+    refine_jumps: bool = Field(True, description="bracket each jump to jump_resolution (false: the grid's "
+                                                 "midpoint only)")
 
 
 def hysteresis_interval(omega: np.ndarray, up: np.ndarray, down: np.ndarray, rtol: float) -> np.ndarray:
@@ -124,26 +129,43 @@ def hysteresis_islands(omega: np.ndarray, up: np.ndarray, down: np.ndarray, rtol
     return [run for run in np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1) if run.size]
 
 
-def jump_frequencies(omega: np.ndarray, up: np.ndarray, down: np.ndarray, rtol: float) -> tuple[float, float]:
-    """(jump of the upward sweep, jump of the downward sweep) [rad/s], NaN where none lies inside the grid.
+def jump_indices(omega: np.ndarray, up: np.ndarray, down: np.ndarray, rtol: float,
+                 settled: np.ndarray | None = None) -> tuple[tuple[int, int] | None, tuple[int, int] | None]:
+    """Grid indices (on, off) of each sweep's jump: the upward sweep's, then the downward sweep's.
 
-    Both for hardening and softening, the upward sweep leaves the multi-valued interval at
-    its upper edge and the downward sweep at its lower edge; each jump is placed midway
-    between the last frequency of the interval and the next one outside it. With several
-    intervals (secondary resonances, subharmonic windows) the main one is taken: the one
-    where the two sweeps differ most.
+    Only settled points count (``settled``: both directions settled at that frequency); a
+    point where a sweep hit its period cap is mid-transient and no branch point, so it is
+    dropped and the jump lies between the settled neighbours. Both for hardening and
+    softening, the upward sweep leaves the multi-valued interval at its upper edge and the
+    downward sweep at its lower edge; "on" is the edge's last point on the branch, "off"
+    the next settled point past it (None where the interval reaches the grid's end). With
+    several intervals (secondary resonances, subharmonic windows) the main one is taken:
+    the one where the two sweeps differ most.
     """
-    islands = hysteresis_islands(omega, up, down, rtol)
+    keep = np.flatnonzero(np.ones(omega.size, bool) if settled is None else settled)
+    islands = hysteresis_islands(omega[keep], up[keep], down[keep], rtol)
     if not islands:
-        return float("nan"), float("nan")
+        return None, None
+    u, d = up[keep], down[keep]
     with np.errstate(invalid="ignore"):
-        gap = [np.nanmax(np.where(np.isfinite(up[r]) & np.isfinite(down[r]), np.abs(up[r] - down[r]), np.inf))
+        gap = [np.nanmax(np.where(np.isfinite(u[r]) & np.isfinite(d[r]), np.abs(u[r] - d[r]), np.inf))
                for r in islands]
     main = islands[int(np.argmax(gap))]
     hi, lo = main[-1], main[0]
-    jump_up = 0.5 * (omega[hi] + omega[hi + 1]) if hi + 1 < omega.size else float("nan")
-    jump_down = 0.5 * (omega[lo - 1] + omega[lo]) if lo > 0 else float("nan")
-    return float(jump_up), float(jump_down)
+    jump_up = (int(keep[hi]), int(keep[hi + 1])) if hi + 1 < keep.size else None
+    jump_down = (int(keep[lo]), int(keep[lo - 1])) if lo > 0 else None
+    return jump_up, jump_down
+
+
+def jump_frequencies(omega: np.ndarray, up: np.ndarray, down: np.ndarray, rtol: float,
+                     settled: np.ndarray | None = None) -> tuple[float, float]:
+    """(jump of the upward sweep, jump of the downward sweep) [rad/s] on the grid, NaN where none lies inside.
+
+    Each jump is placed midway between the last settled frequency on the branch and the next
+    settled one past it (``jump_indices``); ``refine_jump`` reads it finer.
+    """
+    pair = jump_indices(omega, up, down, rtol, settled)
+    return tuple(float(0.5 * (omega[p[0]] + omega[p[1]])) if p else float("nan") for p in pair)
 
 
 def sweep_scalars(sweep: FrequencySweep, lane: int, rtol: float, s: Scalars) -> None:
@@ -153,11 +175,12 @@ def sweep_scalars(sweep: FrequencySweep, lane: int, rtol: float, s: Scalars) -> 
 
     w = sweep.omega
     up, down = col(sweep.up.amplitude), col(sweep.down.amplitude)
-    j_up, j_down = jump_frequencies(w, up, down, rtol)
-    s.put("jump", bool(hysteresis_interval(w, up, down, rtol).size))
+    settled = col(sweep.up.settled) & col(sweep.down.settled)
+    j_up, j_down = jump_frequencies(w, up, down, rtol, settled)
+    s.put("jump", bool(hysteresis_interval(w[settled], up[settled], down[settled], rtol).size))
     s.put("jump_frequency_up", j_up, "rad/s")
     s.put("jump_frequency_down", j_down, "rad/s")
-    s.put("hysteresis_intervals", len(hysteresis_islands(w, up, down, rtol)))
+    s.put("hysteresis_intervals", len(hysteresis_islands(w[settled], up[settled], down[settled], rtol)))
     for name, a in (("up", up), ("down", down)):
         finite = np.isfinite(a)
         k = int(np.nanargmax(a)) if finite.any() else 0
@@ -177,7 +200,8 @@ def sweep_scalars(sweep: FrequencySweep, lane: int, rtol: float, s: Scalars) -> 
     resid = np.concatenate([col(sweep.up.residual), col(sweep.down.residual)])
     s.put("settle_residual_max", float(np.max(resid[np.isfinite(resid)])) if np.isfinite(resid).any() else float("nan"),
           "1")
-    s.put("unsettled_points", int(np.sum(~np.isfinite(resid))))
+    # every point (either direction) that hit its period cap without settling, not only non-finite residuals
+    s.put("unsettled_points", int(np.sum(~col(sweep.up.settled)) + np.sum(~col(sweep.down.settled))))
     periods = sweep.settle_periods.reshape(sweep.settle_periods.shape[:2] + (-1,))[:, :, lane]
     s.put("settle_periods_total", int(np.sum(np.max(periods, axis=1))))  # up and down step together
 
@@ -214,6 +238,46 @@ def bend_scalars(peak: float, natural: float, rtol: float, step: float, s: Scala
     s.put("bend", bend if np.isfinite(shift) else "unknown")
 
 
+FOLD_HARMONICS = 5  # harmonics of the continuation whose folds stand beside the refined jumps (when none is asked)
+
+
+def refine_jumps(case: "FrequencySweepStudy", joint: PendulumJoint, sweep: FrequencySweep, lane: int,
+                 folds: list[float] | None, s: Scalars) -> None:
+    """Each detected jump bracketed to ``case.jump_resolution`` (``refine_jump``), with the continuation's fold.
+
+    Scalars per sweep direction d (up: the upward sweep's jump, down: the downward's):
+    jump_frequency_d (the bracket's middle; the grid's midpoint stays as jump_frequency_d_grid),
+    jump_d_bracket_low / _high, jump_d_fold_mhbm (the nearest fold of the multi-harmonic
+    continuation) and jump_d_minus_fold, all in rad/s.
+    """
+    def col(a):
+        return a.reshape(a.shape[0], -1)[:, lane]
+
+    spec, w = case.integration, sweep.omega
+    up, down = col(sweep.up.amplitude), col(sweep.down.amplitude)
+    settled = col(sweep.up.settled) & col(sweep.down.settled)
+    pairs = dict(zip(("up", "down"), jump_indices(w, up, down, case.jump_rtol, settled)))
+    s.put("jump_resolution", case.jump_resolution, "rad/s")
+    for d, direction in (("up", sweep.up), ("down", sweep.down)):
+        amp, pair = col(direction.amplitude), pairs[d]
+        s.put(f"jump_frequency_{d}_grid", s.values[f"jump_frequency_{d}"], "rad/s")
+        low = high = fold = float("nan")
+        if pair is not None:
+            on, off = pair
+            state = direction.final_state.reshape(w.size, 2, -1)[on, :, lane]
+            br = refine_jump(joint, state, float(w[on]), float(w[off]), float(amp[on]), float(amp[off]),
+                             case.jump_resolution, spec.steps_per_period, spec.settle_periods,
+                             spec.settle_tol or 1e-3, spec.check_every, spec.measure_periods)
+            low, high = br.low, br.high
+            s.put(f"jump_frequency_{d}", br.middle, "rad/s")
+            if folds:
+                fold = min(folds, key=lambda f: abs(f - br.middle))
+        s.put(f"jump_{d}_bracket_low", low, "rad/s")
+        s.put(f"jump_{d}_bracket_high", high, "rad/s")
+        s.put(f"jump_{d}_fold_mhbm", fold, "rad/s")
+        s.put(f"jump_{d}_minus_fold", 0.5 * (low + high) - fold, "rad/s")
+
+
 def _rows(curve: str, branch: np.ndarray | int, omega, amplitude, first, phase, stable) -> dict[str, np.ndarray]:
     n = np.size(omega)
     return {"curve": np.full(n, curve, dtype=object), "branch": np.broadcast_to(branch, n).astype(int),
@@ -233,10 +297,29 @@ def one_term_rows(joint: PendulumJoint, omegas: np.ndarray) -> tuple[dict[str, n
                   fr.stable[keep]), hbm.fold_points(co))
 
 
-def multi_harmonic_rows(joint: PendulumJoint, lo: float, hi: float, harmonics: int) -> dict[str, np.ndarray]:
+def multi_harmonic_branch(joint: PendulumJoint, lo: float, hi: float, harmonics: int, s: Scalars,
+                          stability: bool = True):
+    """The continued branch, or None; a failure never discards the finished time-domain sweep.
+
+    Frequencies where Newton failed and the continuation restarted past them are reported as
+    hbm_gaps (count) and hbm_gap_first (rad/s); a continuation that failed as a whole leaves
+    hbm_error (its message) and no curve.
+    """
     from ..analysis import mhbm
 
-    br = mhbm.continue_branch(joint, lo, hi, harmonics=harmonics, stability=True, max_amplitude=50.0)
+    try:
+        br = mhbm.continue_branch(joint, lo, hi, harmonics=harmonics, stability=stability, max_amplitude=50.0)
+    except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        s.put("hbm_gaps", 1)
+        s.put("hbm_gap_first", lo, "rad/s")
+        s.put("hbm_error", f"H = {harmonics} continuation failed: {str(exc)[:200]}")
+        return None
+    s.put("hbm_gaps", len(br.gaps))
+    s.put("hbm_gap_first", br.gaps[0] if br.gaps else float("nan"), "rad/s")
+    return br
+
+
+def multi_harmonic_rows(br, harmonics: int) -> dict[str, np.ndarray]:
     return _rows(f"hbm_H{harmonics}", 0, br.omega, br.amplitude, br.first_harmonic, br.phase, br.stable)
 
 
@@ -292,8 +375,16 @@ class FrequencySweepKind(BatchedKind):
             s.put("hbm_fold_count", len(inside))
             s.put("hbm_fold_low", min(inside) if inside else float("nan"), "rad/s")
             s.put("hbm_fold_high", max(inside) if inside else float("nan"), "rad/s")
+        branch = None
         if case.hbm.harmonics:
-            parts.append(multi_harmonic_rows(joint, float(w[0]), float(w[-1]), case.hbm.harmonics))
+            branch = multi_harmonic_branch(joint, float(w[0]), float(w[-1]), case.hbm.harmonics, s)
+            if branch is not None:
+                parts.append(multi_harmonic_rows(branch, case.hbm.harmonics))
+        if case.refine_jumps:
+            if branch is None and s.values["jump"] and not case.hbm.harmonics:  # folds beside the refined jumps
+                branch = multi_harmonic_branch(joint, float(w[0]), float(w[-1]), FOLD_HARMONICS, Scalars(),
+                                               stability=False)
+            refine_jumps(case, joint, sweep, lane, None if branch is None else [f.omega for f in branch.folds], s)
         table = _concat(parts)
         table["curve"] = table["curve"].astype(str)
         table_units = {"omega": "rad/s", "amplitude": "rad", "first_harmonic": "rad", "phase": "rad"}
