@@ -64,6 +64,12 @@ class ClaimResult:
         """What the source claims, in words (for tables and sentences)."""
         return claim_statement(self.claim)
 
+    @property
+    def context(self) -> str:
+        """The claims file's note: the thesis's context for the claim (not the reason of the verdict;
+        ``reason`` says, from the case's own numbers, what the computation found and why it differs)."""
+        return getattr(self.claim, "note", "") or ""
+
 
 def claim_statement(claim: Any) -> str:
     kind = claim.type

@@ -25,7 +25,58 @@ def judge_qualitative(results: StudyResults, claim: Any, row: pd.Series, label: 
         return CaseVerdict(case, label, Verdict.NOT_COMPARABLE, "", reason=results.no_column(claim.quantity))
     value = cell_value(row, column)
     verdict, found, reason = classify_against(claim.expected, value, row.to_dict(), column)
+    if verdict is Verdict.FAIL:
+        reason = found_in_data(claim.expected, found, row.to_dict(), column, reason)
+    elif not reason:
+        reason = f"{column} = {found or 'no value'}"
     return CaseVerdict(case, label, verdict, found, reason=reason)
+
+
+def found_in_data(expected: Any, found: str, row: Mapping[str, Any], column: str, judged: str = "") -> str:
+    """Why a qualitative claim fails, from the case's own numbers; only what its row records is said.
+
+    For a forced response (a row with ``settled_at_period``, ``lyapunov_exponent`` ...): the
+    period the orbit settles to and after how many forcing periods, the largest Lyapunov
+    exponent and whether its estimate converged, and, when the orbit settles only after a
+    long transient, that a record ending before then shows the transient, which a phase
+    plane alone takes for chaos. Other rows: the column's value against the claimed one.
+    """
+    parts = [f"the computation finds {column} = {found or 'no value'}, the source says {expected}"]
+    period = _number(row.get("period"))
+    settled = _number(row.get("settled_at_period"))
+    transient = _number(row.get("transient_periods"))
+    exponent = _number(row.get("lyapunov_exponent"))
+    if period is not None and period >= 1:
+        where = f" after {int(settled)} forcing periods" if settled is not None else ""
+        parts.append(f"the stroboscopic points repeat with period {int(period)}{where}")
+    elif row.get("max_period") is not None and _number(row.get("max_period")) is not None:
+        parts.append(f"no period up to {int(_number(row['max_period']))} was found")
+    if exponent is not None:
+        converged = row.get("lyapunov_converged")
+        state = "" if not isinstance(converged, (bool, np.bool_)) else (
+            " (converged)" if converged else " (not converged: it decides nothing)")
+        parts.append(f"the largest Lyapunov exponent is {exponent:.3g} 1/s{state}")
+    if (settled is not None and transient is not None and settled > 0 and period is not None and period >= 1
+            and _words(expected) in ("chaotic", "chaos", "not periodic")):
+        parts.append(f"the first {int(settled)} periods are a transient: a record shorter than that (or one not "
+                     f"yet settled) looks irregular in the phase plane, which is how a transient is read as chaos")
+    if judged:
+        parts.append(judged)
+    return "; ".join(parts)
+
+
+def _number(value: Any) -> float | None:
+    if value is None or isinstance(value, (bool, np.bool_, str)):
+        return None
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        return None
+    return number if math.isfinite(number) else None
+
+
+def _words(text: Any) -> str:
+    return " ".join(str(text).lower().replace("-", " ").split())
 
 
 def classify_against(expected: Any, value: Any, row: Mapping[str, Any] | None = None, column: str = ""
