@@ -200,3 +200,14 @@ def test_base_excitation_study_runs_through_the_fmu_backend_as_natively(fmu_run,
         assert np.max(np.abs(ref["theta"])) > 0.5  # the plate carries the pendulum through a large angle
         for column in ("theta", "theta_rel"):
             np.testing.assert_allclose(got.column(column).to_numpy(), ref[column], rtol=0, atol=1e-7)
+
+
+def test_manifest_records_the_backend_each_case_ran_on(fmu_run):
+    """--backend fmu overrides the study's simulation.backend (native): the manifest says what ran."""
+    import pandas as pd
+
+    _, _, out = fmu_run
+    for study in ("fmu_backend_sweep", "ch5_2_1_free_release"):
+        manifest = pd.read_parquet(out / study / "cases.parquet")
+        assert set(manifest["backend"]) == {"fmu"}
+        assert set(manifest["simulation.backend"]) == {"native"}  # the study's own setting, kept beside it

@@ -28,6 +28,7 @@ class CaseRecord:
     wall_time_s: float = _column(math.nan, volatile=True)
     cached: bool = _column(False, volatile=True)  # reused from an earlier run's file
     key: str = _column("", volatile=True)  # the case key (runner.execution.tasks.case_key)
+    backend: str = _column("")  # the backend the case ran on (--backend wins over the study's simulation.backend)
     scalars: dict[str, Any] = field(default_factory=dict)
     scalar_units: dict[str, str] = field(default_factory=dict)
 

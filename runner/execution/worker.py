@@ -73,7 +73,7 @@ def _run_one(kind, case, task: CaseTask):
 
 def _finish(task: CaseTask, result: Any, wall: float) -> CaseRecord:
     """Write a case's file and make its record (or record its failure)."""
-    record = CaseRecord(task.index, key=task.key, wall_time_s=wall)
+    record = CaseRecord(task.index, key=task.key, wall_time_s=wall, backend=ran_on(task))
     try:
         if isinstance(result, Exception):
             raise result
@@ -105,10 +105,16 @@ def cached_record(store: StudyStore, task: CaseTask) -> CaseRecord | None:
     meta = store.case_meta(task.index)
     if not meta or meta.get("key") != task.key:
         return None
-    return CaseRecord(task.index, key=task.key, wall_time_s=0.0, cached=True,
+    return CaseRecord(task.index, key=task.key, wall_time_s=0.0, cached=True, backend=ran_on(task),
                       scalars=meta.get("scalars", {}), scalar_units=meta.get("scalar_units", {}))
 
 
 def failed_record(task: CaseTask, reason: str) -> CaseRecord:
     """The record of a case whose worker did not come back (it died, or Dask lost the task)."""
-    return CaseRecord(task.index, status="failed", error=reason, key=task.key)
+    return CaseRecord(task.index, status="failed", error=reason, key=task.key, backend=ran_on(task))
+
+
+def ran_on(task: CaseTask) -> str:
+    """The backend a case runs on: the run's --backend, else its study's simulation.backend, else native."""
+    simulation = task.case.get("simulation") if isinstance(task.case, dict) else None
+    return task.backend or (simulation or {}).get("backend") or "native"
