@@ -190,3 +190,47 @@ sweep:
     # the one-term error is small on the small branch and about 2 % on the large one
     assert abs(manifest.loc["given", "rel_diff_hbm1"]) < 1e-3
     assert 0.005 < abs(manifest.loc["one_term_state", "rel_diff_hbm1"]) < 0.05
+
+
+def _dop853_amplitude(theta0: float, omega0: float, c=1.83562889, y=2.574387696, b=0.15, t0=0.6699, w=2.2):
+    """Half peak-to-peak of x'' + b x' + c x + y x^3 = t0 cos(w t) after 200 periods from (theta0, omega0):
+    the equation written out here and integrated by scipy's DOP853, independent of the kinds' code."""
+    from scipy.integrate import solve_ivp
+
+    period = 2 * np.pi / w
+    sol = solve_ivp(lambda t, s: [s[1], t0 * np.cos(w * t) - b * s[1] - c * s[0] - y * s[0] ** 3],
+                    (0.0, 200 * period), [theta0, omega0], method="DOP853", rtol=1e-11, atol=1e-12,
+                    dense_output=True)
+    x = sol.sol(np.linspace(198 * period, 200 * period, 8001))[0]
+    return 0.5 * (x.max() - x.min())
+
+
+def test_hbm_vs_time_branches_against_an_independent_dop853_integration():
+    """The bistable case of the test above, each branch's amplitude against DOP853: from rest (the small
+    branch) and from the large one-term root's state (its cubic in A^2 solved here with numpy.roots)."""
+    text = """\
+name: bistable
+kind: hbm_vs_time
+model: {inertia: 1.0, damping: 0.15, torque: {law: polynomial, a: 1.83562889, y: 2.574387696}}
+forcing: {amplitude: 0.6699, frequency: 2.2}
+harmonics: 9
+integration: {rtol: 1.0e-9, atol: 1.0e-11, steps_per_period: 64, settle_tol: 1.0e-7, measure_periods: 2}
+sweep:
+  parameters:
+    start: [given, one_term_state]
+"""
+    c, y, b, t0, w = 1.83562889, 2.574387696, 0.15, 0.6699, 2.2
+    # ((c - w^2 + 3/4 y A^2)^2 + (b w)^2) A^2 = t0^2, a cubic in u = A^2
+    d = c - w * w
+    roots = np.roots([(0.75 * y) ** 2, 1.5 * y * d, d * d + (b * w) ** 2, -t0 * t0])
+    u = np.sort(roots[np.abs(roots.imag) < 1e-12].real)
+    large = np.sqrt(u[-1])
+    phi = np.arctan2(b * w, d + 0.75 * y * large**2)
+    expected = {"given": _dop853_amplitude(0.0, 0.0),
+                "one_term_state": _dop853_amplitude(large * np.cos(phi), large * w * np.sin(phi))}
+    assert expected["one_term_state"] > 2 * expected["given"]  # two distinct branches
+    kind = get_kind("hbm_vs_time")
+    for case in load_study_text(text).cases:
+        s = kind.run_case(case).scalars
+        assert s["amplitude_time"] == pytest.approx(expected[case.start], rel=1e-5)
+        assert s["amplitude_hbm"] == pytest.approx(expected[case.start], rel=1e-5)

@@ -82,3 +82,41 @@ def test_confidence_interval_coverage_monte_carlo():
         errors.append(res.standard_error[0])
     assert hits >= 34
     assert np.std(estimates, ddof=1) == pytest.approx(np.mean(errors), rel=0.3)
+
+
+def _independent_record(seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """Data not made by the fit's forward model: the equation written out here, classic RK4 at 10 us
+    (not DOP853, not the model core), and encoder-like noise (a dithered uniform quantiser),
+    not Gaussian."""
+    m, l, g = GRAVITY.mass, GRAVITY.length, GRAVITY.g
+
+    def f(s):
+        th, om = s
+        return np.array([om, -(B * om + m * g * l * np.sin(th) + A * th + Y * th**3) / I])
+
+    h, every = 1e-5, 50  # TIME step 5e-4 = 50 RK4 steps
+    s, out = np.array([THETA0, 0.0]), [THETA0]
+    for _ in range(TIME.size - 1):
+        for _ in range(every):
+            k1 = f(s)
+            k2 = f(s + 0.5 * h * k1)
+            k3 = f(s + 0.5 * h * k2)
+            k4 = f(s + h * k3)
+            s = s + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        out.append(s[0])
+    clean = np.array(out)
+    rng = np.random.default_rng(seed)
+    step = NOISE * np.sqrt(12.0)  # a quantiser whose uniform error has std NOISE
+    noisy = step * np.round((clean + rng.uniform(-0.5, 0.5, clean.size) * step) / step)
+    return clean, noisy
+
+
+def test_recovers_b_from_an_independently_simulated_quantised_record():
+    clean, noisy = _independent_record(seed=3)
+    assert np.max(np.abs(clean - _record(0)[0])) < 1e-8  # the two integrators agree; the noise differs
+    res = identify_damping(TIME, noisy, I, a=1.3 * A, y=0.5 * Y, gravity=GRAVITY, fit_stiffness=True, b0=0.01)
+    assert res.success
+    for name, true in (("B", B), ("a", A), ("y", Y)):
+        lo, hi = res.interval(name)
+        assert lo < true < hi, name
+    assert res.value("B") == pytest.approx(B, rel=0.02)
