@@ -80,7 +80,14 @@ def test_thesis_table_reports_every_case_in_si():
     assert tau1.a_rel_diff == pytest.approx((tau1.fit.a - 1.3734157) / 1.3734157)
     assert np.isnan(rows[1].y_rel_diff)  # tau2: y set to 0 by hand
     for r in rows:
-        assert r.fit.a == pytest.approx(fit_cubic(CableTorque(r.case.N, r.case.k, r.case.F0)).a, rel=1e-14)
+        # an independent least squares: numpy.polyfit of a full cubic on the same samples (on a symmetric grid
+        # the even terms of an odd law vanish, so its odd coefficients are the fit's a and y)
+        law = CableTorque(r.case.N, r.case.k, r.case.F0)
+        d = np.linspace(-0.9, 0.9, 2001)
+        y3, y2, a1, y0 = np.polyfit(d, law.torque(d), 3)
+        assert r.fit.a == pytest.approx(a1, rel=1e-9)
+        assert r.fit.y == pytest.approx(y3, rel=1e-9, abs=1e-12)
+        assert abs(y2) < 1e-9 * abs(y3) + 1e-12 and abs(y0) < 1e-12
 
 
 def test_thesis_tables_come_from_one_linear_fit_procedure():
