@@ -266,8 +266,7 @@ def refine_jumps(case: "FrequencySweepStudy", joint: PendulumJoint, sweep: Frequ
             on, off = pair
             state = direction.final_state.reshape(w.size, 2, -1)[on, :, lane]
             br = refine_jump(joint, state, float(w[on]), float(w[off]), float(amp[on]), float(amp[off]),
-                             case.jump_resolution, spec.steps_per_period, spec.settle_periods,
-                             spec.settle_tol or 1e-3, spec.check_every, spec.measure_periods)
+                             case.jump_resolution, spec.steps_per_period)
             low, high = br.low, br.high
             s.put(f"jump_frequency_{d}", br.middle, "rad/s")
             if folds:
