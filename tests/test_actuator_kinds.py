@@ -350,3 +350,35 @@ def test_identification_data_path_is_resolved_against_the_study_folder(tmp_path)
     assert Path(spec.data) == (tmp_path / "sub" / "rec.csv").resolve()
     with pytest.raises(Exception, match="does not exist"):
         study_adapter().validate_python(dict(raw, data="missing.csv"), context={"study_dir": str(tmp_path)})
+
+
+def test_sea_error_extremes_at_2_ms_output_against_an_independent_dense_dop853():
+    """Eq. 6.6 written out here and integrated by scipy's DOP853 with dense output: the start overshoot's
+    peak located by a bounded scalar search on the dense solution (not from the stored samples); the
+    refined error_max and error_min within 1e-5 of it."""
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import minimize_scalar
+
+    from runner.kinds import get_kind
+    from runner.study import load_study_text
+
+    text = SEA.format(name="peak", form="error_equation", drive="harmonic").replace("dt: 0.005", "dt: 0.002")
+    case = load_study_text(text).cases[0]
+    res = get_kind("sea_dynamics").run_case(case)
+    im, ip, b, a, y, tm, w = 0.554, 746.4011, 22.0, 1373.4157, 1926.1543, 2000.0, 1.8
+
+    def rhs(t, s):
+        e, ed = s
+        return [ed, (ip * tm * np.cos(w * t) - b * (im + ip) * ed - (im + ip) * (a * e + y * e**3)) / (im * ip)]
+
+    sol = solve_ivp(rhs, (0.0, 1.5), [0.01, 0.0], method="DOP853", rtol=1e-12, atol=1e-14, dense_output=True)
+    for sign, name in ((1.0, "error_max"), (-1.0, "error_min")):
+        fine = np.linspace(0.0, 1.5, 150001)
+        k = int(np.argmax(sign * sol.sol(fine)[0]))
+        lo, hi = fine[max(k - 1, 0)], fine[min(k + 1, fine.size - 1)]
+        best = minimize_scalar(lambda t: -sign * sol.sol(t)[0], bounds=(lo, hi), method="bounded",
+                               options={"xatol": 1e-12})
+        exact = float(sol.sol(best.x)[0]) if lo < best.x < hi else float(sol.sol(fine[k])[0])
+        sampled = float(sign * np.max(sign * res.trajectory.columns["error"]))
+        assert abs(res.scalars[name] - exact) <= 1e-5 * abs(exact), name
+        assert sign * res.scalars[name] >= sign * sampled  # never less extreme than the largest sample
