@@ -143,7 +143,7 @@ def test_manifest_fixed_columns_are_the_committed_format():
 
     from runner.execution.records import MANIFEST_COLUMNS, VOLATILE_COLUMNS
 
-    fixed = ["case", "status", "error", "wall_time_s", "cached", "key"]
+    fixed = ["case", "status", "error", "wall_time_s", "cached", "key", "backend"]
     assert list(MANIFEST_COLUMNS) == fixed
     assert set(VOLATILE_COLUMNS) == {"wall_time_s", "cached", "key"}
     manifests = sorted((Path(__file__).resolve().parent.parent / "results" / "baseline").glob("*/cases.parquet"))

@@ -265,12 +265,15 @@ def refine_jumps(case: "FrequencySweepStudy", joint: PendulumJoint, sweep: Frequ
         if pair is not None:
             on, off = pair
             state = direction.final_state.reshape(w.size, 2, -1)[on, :, lane]
+            edge = float(w[-1] if off > on else w[0])
             br = refine_jump(joint, state, float(w[on]), float(w[off]), float(amp[on]), float(amp[off]),
-                             case.jump_resolution, spec.steps_per_period)
+                             case.jump_resolution, spec.steps_per_period, limit=edge)
             low, high = br.low, br.high
             s.put(f"jump_frequency_{d}", br.middle, "rad/s")
-            if folds:
-                fold = min(folds, key=lambda f: abs(f - br.middle))
+            step = float(w[1] - w[0])
+            near = [f for f in folds or [] if abs(f - br.middle) <= 2 * step]  # a fold of this jump, not another
+            if near:
+                fold = min(near, key=lambda f: abs(f - br.middle))
         s.put(f"jump_{d}_bracket_low", low, "rad/s")
         s.put(f"jump_{d}_bracket_high", high, "rad/s")
         s.put(f"jump_{d}_fold_mhbm", fold, "rad/s")
