@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .frames import case_frame, case_numbers, manifest_frame, study_store
+from .frames import case_frame, case_numbers, manifest_frame, study_store, study_units
 from .store import StoreError, atomic_write_bytes
 
 FORMATS = ("csv", "json")
@@ -53,12 +53,11 @@ def export_study(study_dir: Path, fmt: str = "csv", out: Path | None = None) -> 
     (out / "cases").mkdir(parents=True, exist_ok=True)
     done = Exported(out)
     manifest = manifest_frame(store.dir)
-    units = {"manifest": manifest.attrs["units"], "cases": {}}
+    units = study_units(store.dir)
     done.files.append(_write(manifest, out, Path(f"cases.{fmt}"), fmt))
     keep = set()
     for case in case_numbers(store.dir):
         frame = case_frame(store.dir, case)
-        units["cases"].update(frame.attrs["units"])
         name = Path("cases") / f"case-{case:04d}.{fmt}"
         keep.add(name.name)
         done.files.append(_write(frame, out, name, fmt))
@@ -90,6 +89,9 @@ def _records(frame: pd.DataFrame) -> list[dict]:
 
 
 def _plain(value):
+    """numpy scalars -> Python scalars, arrays (list columns such as ``probes``) -> lists."""
+    if hasattr(value, "tolist") and getattr(value, "ndim", 0):
+        return value.tolist()
     return value.item() if hasattr(value, "item") else value
 
 

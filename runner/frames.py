@@ -16,10 +16,11 @@ from typing import Any
 import pandas as pd
 import pyarrow.parquet as pq
 
-from .store import META_KEY, StudyStore
+from .store import META_KEY, STUDY_COLUMN, StudyStore
 
 # manifest columns that describe the run of a case, neither parameters nor results
-BOOKKEEPING = ("case", "status", "error", "wall_time_s", "cached", "key")
+BOOKKEEPING = (STUDY_COLUMN, "case", "status", "error", "wall_time_s", "cached", "key")
+UNITS_NAME = "units.json"  # per study folder: column -> unit of the manifest and of the case files
 
 
 def study_store(study_dir: Path | str) -> StudyStore:
@@ -67,9 +68,9 @@ def manifest_frame(study_dir: Path | str) -> pd.DataFrame:
     for column in frame.columns:
         if column in BOOKKEEPING or column in scalars:
             continue
-        values = frame[column].dropna().unique()
+        values = distinct_values(frame[column])
         if len(values) <= 1:  # the same in every case (or never set): a fixed parameter of the study
-            parameters[column] = _plain(values[0]) if len(values) else None
+            parameters[column] = values[0] if values else None
     frame.attrs.update({
         "units": _units(table.schema),
         "study": meta.get("study", store.name),
@@ -107,6 +108,19 @@ def case_frame(study_dir: Path | str, case: int) -> pd.DataFrame:
     return frame
 
 
+def study_units(study_dir: Path | str) -> dict[str, dict[str, str]]:
+    """``{"manifest": {column: unit}, "cases": {column: unit}}`` (columns that have a unit), for units.json.
+
+    The case files of one study share their columns' units (each case file also keeps them in
+    its own field metadata, which stays the authority)."""
+    store = study_store(study_dir)
+    cases: dict[str, str] = {}
+    for path in sorted((store.dir / "cases").glob("case-*.parquet")):
+        for name, unit in _units(pq.read_schema(path)).items():
+            cases.setdefault(name, unit)
+    return {"manifest": _units(pq.read_schema(store.manifest_path)), "cases": cases}
+
+
 def case_numbers(study_dir: Path | str) -> list[int]:
     """The cases that have a stored file, in order."""
     store = study_store(study_dir)
@@ -137,6 +151,15 @@ def _scalar_names(store: StudyStore, manifest: pd.DataFrame) -> set[str]:
 def _provenance(store: StudyStore) -> dict[str, Any]:
     path = store.dir / "provenance.json"
     return json.loads(path.read_text()) if path.is_file() else {}
+
+
+def distinct_values(column: pd.Series) -> list[Any]:
+    """The column's distinct set values in order, as plain Python values (a list column's cells as lists)."""
+    seen: dict[Any, Any] = {}
+    for value in column.dropna().tolist():
+        value = value.tolist() if hasattr(value, "tolist") and getattr(value, "ndim", 0) else _plain(value)
+        seen.setdefault(repr(value), value)
+    return list(seen.values())
 
 
 def _plain(value: Any) -> Any:

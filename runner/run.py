@@ -13,7 +13,8 @@ from .execution.records import MANIFEST_UNITS
 from .provenance import now, provenance
 from .store import StoredStudy, StudyStore
 from .study import Study
-from .study.flatten import flatten
+from .frames import UNITS_NAME, study_units
+from .study.flatten import column_types, flatten
 
 
 @dataclass
@@ -73,7 +74,8 @@ def run_study(study: Study, root: Path, opts: RunOptions) -> StudySummary:
     swept = list(study.points[0]) if study.points and study.points[0] else []
     meta = {"study": study.name, "kind": study.kind, "title": study.spec.title, "source": study.spec.source,
             "swept": swept, "points": study.points, "reference": study.spec.reference}
-    store.write_manifest(records, units, meta)
+    store.write_manifest(records, units, meta, types=column_types(study.cases))
+    store.write_json(UNITS_NAME, study_units(store.dir))
     plots: list[Path] = []
     if not outcome.interrupted:
         from .plotting import plot_study

@@ -123,12 +123,13 @@ class StudyStore:
         return table.to_pandas(), units
 
     # -- manifest and provenance ----------------------------------------------------------
-    def write_manifest(self, records: list[dict[str, Any]], units: dict[str, str], meta: dict[str, Any]) -> Path:
-        frame = pd.DataFrame.from_records(records).sort_values("case").reset_index(drop=True)
+    def write_manifest(self, records: list[dict[str, Any]], units: dict[str, str], meta: dict[str, Any],
+                       types: dict[str, pa.DataType] | None = None) -> Path:
+        frame = with_study_column(pd.DataFrame.from_records(records).sort_values("case").reset_index(drop=True), meta)
         cols = {c: frame[c].to_numpy() for c in frame.columns}
         fields, arrays = [], []
         for name, values in cols.items():
-            arr = pa.array(frame[name].tolist())
+            arr = typed_array(frame[name].tolist(), (types or {}).get(name))
             unit = units.get(name)
             fields.append(pa.field(name, arr.type, metadata={b"unit": unit.encode()} if unit else None))
             arrays.append(arr)
@@ -201,3 +202,27 @@ def _short(value: Any) -> str:
     if isinstance(value, float):
         return f"{value:.4g}"
     return str(value)
+
+
+# -- appended: manifests that readers other than pyarrow see as they are (issue 16) -------
+STUDY_COLUMN = "study"  # the first column of every manifest: the study's name, so concatenated manifests say whose
+
+
+def with_study_column(frame: pd.DataFrame, meta: dict[str, Any]) -> pd.DataFrame:
+    """The manifest with the study's name as its first column (when ``meta`` names the study)."""
+    if STUDY_COLUMN not in frame.columns and meta.get("study"):
+        frame.insert(0, STUDY_COLUMN, str(meta["study"]))
+    return frame
+
+
+def typed_array(values: list[Any], declared: pa.DataType | None) -> pa.Array:
+    """The column as Arrow infers it, but with the declared type where the values alone give none:
+    all None (Arrow null, which no reader can type) or only empty lists (list<null>)."""
+    arr = pa.array(values)
+    if declared is not None and _untyped(arr.type):
+        arr = pa.array(values, type=declared)
+    return arr
+
+
+def _untyped(t: pa.DataType) -> bool:
+    return pa.types.is_null(t) or (pa.types.is_list(t) and _untyped(t.value_type))

@@ -39,7 +39,7 @@ def test_csv_headers_carry_units_and_values_round_trip(study):
     assert cjoint_export(study) == 0
     out = study / "export"  # the default
     manifest = _header(out / "cases.csv")
-    assert manifest[:6] == ["case", "status", "error", "wall_time_s [s]", "cached", "key"]
+    assert manifest[:7] == ["study", "case", "status", "error", "wall_time_s [s]", "cached", "key"]
     for name in ("model.inertia [kg*m^2]", "model.damping [N*m*s/rad]", "initial.theta [rad]",
                  "simulation.t_end [s]", "theta_final [rad]", "omega_final [rad/s]", "model.torque.law"):
         assert name in manifest

@@ -4,7 +4,8 @@ Each reader must see every column of a fresh run's manifest and case files with 
 values as pyarrow (the writer), and duckdb's SQL over a case file must reproduce the
 derived scalar the manifest states. The committed baseline is checked for what issue 16
 asks of the files (no null-typed columns, no structures encoded as strings, a name means
-one quantity): those checks are expected to fail until the store and kinds are changed.
+one quantity): the store now writes typed, unencoded columns; the committed baseline still
+holds the older encodings, which ``cjoint diff`` accepts (runner/regression/encodings.py).
 """
 
 from __future__ import annotations
@@ -117,24 +118,63 @@ def string_encoded_structures(paths) -> dict[str, list[str]]:
     return out
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="issue 16: unset optional parameters are stored as Arrow null-typed columns "
-                          "(runner/study/flatten.py, runner/store.py write_manifest)")
-def test_manifests_have_no_null_typed_columns(study):
-    # today: tiny has simulation.step and simulation.time_limit, the sea_dynamics and torque_fit studies more
-    assert null_typed_columns([study / "cases.parquet", *_baseline_manifests()]) == {}
+def _baseline_study_files() -> list[Path]:
+    listed = (BASELINE / "studies.txt").read_text().splitlines()
+    return [BASELINE.parent.parent / line.split("#")[0].strip() for line in listed if line.split("#")[0].strip()]
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="issue 16: list parameters are stored as repr strings, e.g. frequency_sweep 'probes' "
-                          "'[2.5]' (runner/study/flatten.py)")
-def test_baseline_manifests_have_no_string_encoded_structures():
-    assert string_encoded_structures(_baseline_manifests()) == {}
+@pytest.fixture(scope="module")
+def written(tmp_path_factory) -> list[Path]:
+    """The manifest of every baseline study as the store writes it now, from its study file (cases not run:
+    the parameter columns are the ones in question; the fresh run of ``study`` adds real scalars)."""
+    from runner.execution import CaseRecord
+    from runner.run import build_tasks
+    from runner.store import StudyStore
+    from runner.study import load_study
+    from runner.study.flatten import column_types
+
+    root = tmp_path_factory.mktemp("written")
+    paths = []
+    for file in _baseline_study_files():
+        study = load_study(file)
+        _, params, units = build_tasks(study, root, None)
+        store = StudyStore(root, study.name)
+        store.prepare()
+        rows = [CaseRecord(i).manifest_row(p) for i, p in enumerate(params)]
+        paths.append(store.write_manifest(rows, units, {"study": study.name, "kind": study.kind},
+                                          types=column_types(study.cases)))
+    return paths
+
+
+def test_manifests_have_no_null_typed_columns(study, written):
+    # before issue 16: tiny had simulation.step and simulation.time_limit null-typed, sea_dynamics and torque_fit more
+    assert len(written) == len(_baseline_study_files()) > 20
+    assert null_typed_columns([study / "cases.parquet", *written]) == {}
+    schema = pq.read_schema(study / "cases.parquet")
+    assert schema.field("simulation.step").type == pa.float64()
+    assert pl.read_parquet(study / "cases.parquet")["simulation.step"].dtype == pl.Float64
+
+
+def test_manifests_have_no_string_encoded_structures(written):
+    assert string_encoded_structures(written) == {}
+    jump = next(p for p in written if p.parent.name == "ch4_fig4_7_jump_tau1")
+    field = pq.read_schema(jump).field("probes")
+    assert field.type == pa.list_(pa.float64()) and field.metadata[b"unit"] == b"rad/s"
+    assert pl.read_parquet(jump)["probes"].to_list() == [[2.5]]
+    con = duckdb.connect()
+    assert con.execute("SELECT probes[1] FROM read_parquet(?)", [str(jump)]).fetchone() == (2.5,)
+
+
+def test_the_committed_baseline_still_has_the_old_encodings():
+    """The diff (runner/regression/encodings.py) accepts them; when the baseline is refreshed this test goes."""
+    assert null_typed_columns(_baseline_manifests())
+    assert string_encoded_structures(_baseline_manifests())
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError,
                    reason="issue 16: 'omega' is the forcing frequency in frequency_sweep case files and the "
-                          "angular velocity in every other kind's (runner/kinds/frequency_sweep.py)")
+                          "angular velocity in every other kind's (runner/kinds/frequency_sweep.py; proposed: "
+                          "'forcing_frequency', and a baseline refresh)")
 def test_omega_means_angular_velocity_in_every_case_file():
     sweeps = [m for m in _baseline_manifests() if _kind(m) == "frequency_sweep"]
     assert sweeps, "no frequency_sweep study in the baseline"
@@ -143,8 +183,20 @@ def test_omega_means_angular_velocity_in_every_case_file():
     assert offenders == []
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="issue 16: the manifests have no 'study' column (runner/run.py _manifest_records)")
-def test_every_manifest_names_its_study(study):
-    for path in [study / "cases.parquet", *_baseline_manifests()]:
-        assert "study" in pq.read_schema(path).names, path.parent.name
+def test_every_manifest_names_its_study(study, written):
+    for path in [study / "cases.parquet", *written]:
+        names = pq.read_schema(path).names
+        assert names[0] == "study", path.parent.name
+        assert set(pq.read_table(path).column("study").to_pylist()) == {path.parent.name}
+
+
+def test_units_json_beside_every_manifest(study):
+    units = json.loads((study / "units.json").read_text())
+    assert units["manifest"]["model.inertia"] == "kg*m^2" and units["manifest"]["theta_max_abs"] == "rad"
+    assert {k: units["cases"][k] for k in ("time", "theta", "omega", "energy")} == {
+        "time": "s", "theta": "rad", "omega": "rad/s", "energy": "J"}
+    for path in _files(study):  # every unit of every file's field metadata, and no other
+        stated = units["manifest"] if path.name == "cases.parquet" else units["cases"]
+        schema = pq.read_schema(path)
+        metadata = {f.name: f.metadata[b"unit"].decode() for f in schema if f.metadata and b"unit" in f.metadata}
+        assert {k: v for k, v in stated.items() if k in schema.names} == metadata

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from ..execution.records import MANIFEST_COLUMNS
-from ..store import StoredStudy, StudyStore
+from ..store import STUDY_COLUMN, StoredStudy, StudyStore
 from ..units import UnitError, to_si
 
 WHERE_RTOL = 1e-9  # parameter values in ``where`` match manifest values to this relative tolerance
@@ -43,7 +43,7 @@ class StudyResults:
 
     def parameter_columns(self) -> list[str]:
         scalars = set(self.scalar_columns())
-        return [c for c in self.manifest.columns if c not in scalars and c not in MANIFEST_COLUMNS]
+        return [c for c in self.manifest.columns if c not in scalars and c not in MANIFEST_COLUMNS and c != STUDY_COLUMN]
 
     def label(self, row: Mapping[str, Any]) -> str:
         return f"case {int(row['case'])}" + (f" ({self.stored.label(dict(row))})" if self.meta.get("swept") else "")

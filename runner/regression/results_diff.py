@@ -40,10 +40,13 @@ from ..compare.verdict import Verdict
 from ..execution.records import VOLATILE_COLUMNS
 from ..paths import DIFF_ATOL, DIFF_RTOL, DIFF_XTOL
 from ..reference.verdicts_file import VERDICTS_NAME, StudyVerdicts
-from ..store import StoreError, StudyStore
+from ..store import STUDY_COLUMN, StoreError, StudyStore
+from .encodings import align_encodings
 from ..wording import counted, with_unit
 
-IGNORED = VOLATILE_COLUMNS  # wall time, reuse flag, case key: they change without the results changing
+# wall time, reuse flag, case key: they change without the results changing; the study column repeats the
+# manifest metadata's study name, which is compared first
+IGNORED = (*VOLATILE_COLUMNS, STUDY_COLUMN)
 TIMING = re.compile(r"(^|_)(wall_time|elapsed|cpu_time|run_time|runtime)(_|$)")
 
 
@@ -266,8 +269,10 @@ def diff_study(result_dir: Path, baseline_dir: Path, tolerances: DiffTolerances 
                                               extra and f"cases not in the baseline: {extra}"]))
         return out
     frames = tolerances.frames()
-    out.manifest = compare_frames(_by_case(m_ours), _by_case(m_theirs), x=None, tolerances=frames,
-                                  ignore=_ignored(m_ours, m_theirs), result_units=ours.manifest_units(),
+    m_ours, m_theirs, units_ours = align_encodings(_by_case(m_ours), _by_case(m_theirs), ours.manifest_units(),
+                                                   theirs.manifest_units())
+    out.manifest = compare_frames(m_ours, m_theirs, x=None, tolerances=frames,
+                                  ignore=_ignored(m_ours, m_theirs), result_units=units_ours,
                                   baseline_units=theirs.manifest_units())
     for case in sorted(int(c) for c in cases_theirs):
         base_file, our_file = theirs.case_path(case), ours.case_path(case)

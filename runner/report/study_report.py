@@ -20,6 +20,7 @@ from ..reference.claim_results import ClaimResult
 from ..reference.claims_file import REFERENCE_DIR, claims_of_study
 from ..reference.evaluate import StudyResults, evaluate_claims
 from ..reference.verdicts_file import ClaimVerdict, StudyVerdicts
+from ..frames import distinct_values
 from ..store import atomic_write_bytes
 from ..study.errors import StudyError
 from ..wording import counted
@@ -169,7 +170,7 @@ def _parameter_section(results: StudyResults) -> str:
     for name in results.parameter_columns():
         if name in swept:
             continue
-        values = frame[name].dropna().unique().tolist() if frame[name].notna().any() else []
+        values = distinct_values(frame[name])
         value = values[0] if len(values) == 1 else ", ".join(map(h.number, values))
         rows.append(h.tr([h.td(name), h.td(h.number(value)), h.td(results.units.get(name, ""))]))
     note = f"<p class='muted'>Swept: {', '.join(sorted(swept))} (see the cases).</p>" if swept else ""
