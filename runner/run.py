@@ -10,6 +10,7 @@ import os
 
 from .execution import FAULT_ENV, CaseTask, Outcome, RunOptions, case_key, execute
 from .execution.records import MANIFEST_UNITS
+from .progress import study_progress
 from .provenance import now, provenance
 from .store import StoredStudy, StudyStore
 from .study import Study
@@ -52,14 +53,6 @@ def build_tasks(study: Study, root: Path, backend: str | None) -> tuple[list[Cas
     return tasks, params, units
 
 
-def _progress(total: int, enabled: bool, label: str):
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
-
-    progress = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                        TimeElapsedColumn(), TimeRemainingColumn(), transient=True, disable=not enabled or total <= 1)
-    return progress, progress.add_task(label, total=total)
-
-
 def run_study(study: Study, root: Path, opts: RunOptions) -> StudySummary:
     import time
 
@@ -67,9 +60,8 @@ def run_study(study: Study, root: Path, opts: RunOptions) -> StudySummary:
     store = StudyStore(root, study.name)
     store.prepare()
     tasks, params, units = build_tasks(study, root, opts.backend)
-    progress, bar = _progress(len(tasks), opts.progress, study.name)
-    with progress:
-        outcome: Outcome = execute(tasks, store, opts, on_record=lambda r: progress.advance(bar))
+    with study_progress(study.name, len(tasks), opts.progress) as advance:
+        outcome: Outcome = execute(tasks, store, opts, on_record=advance)
     records = _manifest_records(outcome, params, units)
     swept = list(study.points[0]) if study.points and study.points[0] else []
     meta = {"study": study.name, "kind": study.kind, "title": study.spec.title, "source": study.spec.source,

@@ -48,6 +48,7 @@ def handle(args) -> int:
     from ..reference.claims_file import claims_of_study
     from ..execution import RunOptions
     from ..kinds import check_backends
+    from ..progress import begin_run, finished_line
     from ..run import run_study
     from ..study import StudyError, load_studies, parse_override
     from ..study.errors import Problem
@@ -69,10 +70,11 @@ def handle(args) -> int:
                       store_mode=args.store_mode)
     worst = 0
     summaries = []
+    begin_run([len(study.cases) for study in studies])
     for study in studies:
         summary = run_study(study, args.out, opts)
         summaries.append((study, summary))
-        print(summary.line())
+        print(finished_line(summary.line()), flush=True)
         if summary.interrupted:
             print("interrupted: finished cases are kept; run again to resume")
             return 130
