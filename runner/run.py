@@ -10,10 +10,12 @@ import os
 
 from .execution import FAULT_ENV, CaseTask, Outcome, RunOptions, case_key, execute
 from .execution.records import MANIFEST_COLUMNS, MANIFEST_UNITS
+from .progress import study_progress
 from .provenance import now, provenance
 from .store import StoredStudy, StudyStore
 from .study import Study
-from .study.flatten import flatten
+from .frames import UNITS_NAME, study_units
+from .study.flatten import column_types, flatten
 
 
 @dataclass
@@ -51,14 +53,6 @@ def build_tasks(study: Study, root: Path, backend: str | None) -> tuple[list[Cas
     return tasks, params, units
 
 
-def _progress(total: int, enabled: bool, label: str):
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
-
-    progress = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                        TimeElapsedColumn(), TimeRemainingColumn(), transient=True, disable=not enabled or total <= 1)
-    return progress, progress.add_task(label, total=total)
-
-
 def _say(message: str) -> None:
     import sys
 
@@ -82,15 +76,15 @@ def _run_locked(study: Study, store: StudyStore, opts: RunOptions) -> StudySumma
     root = store.root
     store.prepare()
     tasks, params, units = build_tasks(study, root, opts.backend)
-    progress, bar = _progress(len(tasks), opts.progress, study.name)
-    with progress:
-        outcome: Outcome = execute(tasks, store, opts, on_record=lambda r: progress.advance(bar))
+    with study_progress(study.name, len(tasks), opts.progress) as advance:
+        outcome: Outcome = execute(tasks, store, opts, on_record=advance)
     records = _manifest_records(outcome, params, units)
     swept = list(study.points[0]) if study.points and study.points[0] else []
     meta = {"study": study.name, "kind": study.kind, "title": study.spec.title, "source": study.spec.source,
             "swept": swept, "points": study.points, "reference": study.spec.reference}
     columns = [*MANIFEST_COLUMNS, *dict.fromkeys(k for p in params for k in p)]  # for a manifest without rows
-    store.write_manifest(records, units, meta, columns)
+    store.write_manifest(records, units, meta, columns, types=column_types(study.cases))
+    store.write_json(UNITS_NAME, study_units(store.dir))
     plots: list[Path] = []
     if not outcome.interrupted:
         from .plotting import plot_study

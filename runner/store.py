@@ -180,17 +180,19 @@ class StudyStore:
 
     # -- manifest and provenance ----------------------------------------------------------
     def write_manifest(self, records: list[dict[str, Any]], units: dict[str, str], meta: dict[str, Any],
-                       columns: Iterable[str] = ("case",)) -> Path:
+                       columns: Iterable[str] = ("case",), types: dict[str, pa.DataType] | None = None) -> Path:
         """Write the manifest, one row per record; with no records (a run stopped before any case
-        finished) an empty table of ``columns``."""
+        finished) an empty table of ``columns``. ``types``: the Arrow type each parameter declares,
+        for columns whose values alone give none (all None)."""
         frame = pd.DataFrame.from_records(records)
         if len(frame):
             frame = frame.sort_values("case").reset_index(drop=True)
         else:
             frame = pd.DataFrame({c: [] for c in dict.fromkeys(["case", *columns])})
+        frame = with_study_column(frame, meta)
         fields, arrays = [], []
         for name in frame.columns:
-            arr = pa.array(frame[name].tolist())
+            arr = typed_array(frame[name].tolist(), (types or {}).get(name))
             unit = units.get(name)
             fields.append(pa.field(name, arr.type, metadata={b"unit": unit.encode()} if unit else None))
             arrays.append(arr)
@@ -263,3 +265,27 @@ def _short(value: Any) -> str:
     if isinstance(value, float):
         return f"{value:.4g}"
     return str(value)
+
+
+# -- appended: manifests that readers other than pyarrow see as they are (issue 16) -------
+STUDY_COLUMN = "study"  # the first column of every manifest: the study's name, so concatenated manifests say whose
+
+
+def with_study_column(frame: pd.DataFrame, meta: dict[str, Any]) -> pd.DataFrame:
+    """The manifest with the study's name as its first column (when ``meta`` names the study)."""
+    if STUDY_COLUMN not in frame.columns and meta.get("study"):
+        frame.insert(0, STUDY_COLUMN, str(meta["study"]))
+    return frame
+
+
+def typed_array(values: list[Any], declared: pa.DataType | None) -> pa.Array:
+    """The column as Arrow infers it, but with the declared type where the values alone give none:
+    all None (Arrow null, which no reader can type) or only empty lists (list<null>)."""
+    arr = pa.array(values)
+    if declared is not None and _untyped(arr.type):
+        arr = pa.array(values, type=declared)
+    return arr
+
+
+def _untyped(t: pa.DataType) -> bool:
+    return pa.types.is_null(t) or (pa.types.is_list(t) and _untyped(t.value_type))

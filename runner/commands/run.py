@@ -55,6 +55,7 @@ def handle(args) -> int:
 def _handle(args) -> int:
     from ..execution import RunOptions
     from ..preflight import load_checked_studies
+    from ..progress import begin_run, finished_line
     from ..run import run_study
     from ..study import StudyError, parse_override
     from ..study.errors import Problem
@@ -72,10 +73,11 @@ def _handle(args) -> int:
                       store_mode=args.store_mode)
     worst = 0
     summaries = []
+    begin_run([len(study.cases) for study in studies])
     for study in studies:
         summary = run_study(study, args.out, opts)
         summaries.append((study, summary))
-        print(summary.line())
+        print(finished_line(summary.line()), flush=True)
         if summary.interrupted:
             print("interrupted: finished cases are kept; run again to resume")
             return 130
