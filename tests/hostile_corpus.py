@@ -248,13 +248,77 @@ WORK = [
     ("range_num_over_limit", SWEEP + "    model.damping: {start: 0, stop: 1, num: 10000000}\n", 12),
 ]
 
+# --- per-kind work, time limits and data files (the other kinds' sections) ------------------
+
+_JOINT = "model:\n  inertia: 748.199 kg*mm^2\n  torque: {law: polynomial, a: 1373.4157 N*mm/rad}\n"  # lines 3-5
+FORCED = "name: hostile\nkind: forced_response\n" + _JOINT + "forcing: {amplitude: 0.1, frequency: 1.5}\n"  # 6
+AMPLITUDE = ("name: hostile\nkind: amplitude_sweep\n" + _JOINT +
+             "frequency: 1.5\namplitudes: {start: 0, stop: 0.1, num: 20}\n")  # 6, 7
+BASIN = ("name: hostile\nkind: basin_map\n" + _JOINT + "forcing: {amplitude: 0.1, frequency: 1.5}\n"
+         "grid:\n  theta: {start: -1, stop: 1, num: 10}\n  omega: {start: -1, stop: 1, num: 10}\n")  # 6, 7
+FREQUENCY = ("name: hostile\nkind: frequency_sweep\n" + _JOINT +
+             "forcing: {amplitude: 0.1}\nfrequencies: {start: 1, stop: 2, num: 10}\n")  # 6, 7
+HBM_TIME = "name: hostile\nkind: hbm_vs_time\n" + _JOINT + "forcing: {amplitude: 0.1, frequency: 1.5}\n"  # 6
+BACKBONE = "name: hostile\nkind: backbone\n" + _JOINT + "amplitude: {max: 0.5}\n"  # 6
+ACTUATOR = ("name: hostile\nkind: actuator_power\nactuator:\n  motor_inertia: 1e-4\n  inertia: 0.05\n"
+            "  torque: {law: polynomial, a: 1.4}\n")  # actuator 3
+SEA = ("name: hostile\nkind: sea_dynamics\nform: error_equation\nanalysis: frequency_response\n"
+       "actuator:\n  motor_inertia: 1e-4\n  inertia: 0.05\n  torque: {law: polynomial, a: 1.4}\n"
+       "motor_torque: {amplitude: 0.1}\n")  # frequency_response on line 10
+DAMPING = ("name: hostile\nkind: damping_identification\ndata: {data}\n"
+           "model:\n  inertia: 748.199 kg*mm^2\n  torque: {{law: polynomial, a: 6600 N*mm/rad}}\n")  # data 3
+
+#: data files the damping_identification cases name, written beside the study files
+DATA_FILES: dict[str, bytes | str] = {
+    "rec_no_theta.csv": "time,angle\n0,0.001\n0.01,0.0009\n0.02,0.0008\n",
+    "rec_nan.csv": "time,theta\n0,0.001\n0.01,nan\n0.02,0.0008\n",
+    "rec_empty_cell.csv": "time,theta\n0,0.001\n0.01,\n0.02,0.0008\n",
+    "rec_inf.csv": "time,theta\n0,0.001\n0.01,inf\n0.02,0.0008\n",
+    "rec_text.csv": "time,theta\n0,0.001\n0.01,abc\n0.02,0.0008\n",
+    "rec_time_back.csv": "time,theta\n0,0.001\n0.02,0.0009\n0.01,0.0008\n0.03,0.0007\n",
+    "rec_time_repeat.csv": "time,theta\n0,0.001\n0.01,0.0009\n0.01,0.0008\n0.03,0.0007\n",
+    "rec_two_rows.csv": "time,theta\n0,0.001\n0.01,0.0009\n",
+    "rec_zero_bytes.csv": b"",
+    "rec_binary.csv": bytes(range(256)) * 4,
+    "rec_garbage.parquet": b"PAR1 this is not a parquet file",
+    "rec_bad_unit.csv": "time [kg],theta\n0,0.001\n0.01,0.0009\n0.02,0.0008\n",
+    "rec_250k_rows.csv": "time,theta\n" + "".join(f"{i},0\n" for i in range(250_000)),
+}
+
+KIND_LIMITS = [
+    ("forced_transient_1e8", FORCED + "integration: {transient_periods: 100000000}\n", 7),
+    ("forced_lyapunov_huge", FORCED + "integration: {lyapunov_periods: 1000000, steps_per_period: 4096}\n", 7),
+    ("amplitude_settle_huge", AMPLITUDE + "integration: {settle_periods: 10000000}\n", 8),
+    ("basin_grid_1000x1000", BASIN.replace("num: 10}", "num: 1000}"), 7),
+    ("frequency_settle_huge", FREQUENCY + "integration: {settle_periods: 10000000}\n", 8),
+    ("hbm_time_max_periods", HBM_TIME + "integration: {max_periods: 200000, steps_per_period: 8192}\n", 7),
+    ("backbone_2000_x_64", BACKBONE.replace("{max: 0.5}", "{max: 0.5, num: 2000}") + "harmonics: 64\n", 6),
+    ("actuator_samples", ACTUATOR + "analysis: {cycles: 100, settle_cycles: 100, samples_per_cycle: 200000}\n", 7),
+    ("sea_integrate_huge", SEA + "frequency_response: {start: 1, stop: 2, integrate: true, integrate_points: 500, "
+                                 "settle_periods: 100000}\n", 10),
+    ("damping_250k_rows", DAMPING.format(data="rec_250k_rows.csv"), 3),
+    ("time_limit_zero", GOOD + "time_limit: 0\n", 10),
+    ("time_limit_negative", FORCED + "time_limit: -5\n", 7),
+    ("time_limit_inf", BACKBONE + "time_limit: .inf\n", 7),
+    ("time_limit_text", AMPLITUDE + "time_limit: soon\n", 8),
+    ("time_limit_unit_less", BASIN + "time_limit: 1e400\n", 10),
+    ("time_limit_twice", _sub("dt: 0.01}", "dt: 0.01, time_limit: 5}") + "time_limit: 5\n", None),
+    ("simulation_time_limit_zero", _sub("dt: 0.01}", "dt: 0.01, time_limit: 0}"), 9),
+    ("data_missing", DAMPING.format(data="no_such_record.csv"), 3),
+    ("data_directory", DAMPING.format(data="."), 3),
+    ("data_wrong_suffix", DAMPING.format(data="rec_nan.txt"), 3),
+] + [(f"data_{name.split('.')[0]}", DAMPING.format(data=name), 3)
+     for name in DATA_FILES if name != "rec_250k_rows.csv"]
+
 CASES: list[tuple[str, bytes | str, int | None | bool]] = (
-    ENCODING + EMPTY + STRUCTURE + TAGS + SIZES + NUMBERS + UNITS + KEYS + WORK)
+    ENCODING + EMPTY + STRUCTURE + TAGS + SIZES + NUMBERS + UNITS + KEYS + WORK + KIND_LIMITS)
 
 
 def write_corpus(folder) -> dict[str, tuple]:
     """Write every case as <id>.yaml under ``folder``; returns {id: (path, line)}."""
     folder.mkdir(parents=True, exist_ok=True)
+    for name, content in DATA_FILES.items():
+        (folder / name).write_bytes(content if isinstance(content, bytes) else content.encode("utf-8"))
     out = {}
     for name, content, line in CASES:
         path = folder / f"{name}.yaml"

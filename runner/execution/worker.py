@@ -52,7 +52,7 @@ def _run_batch(tasks: list[CaseTask]) -> list[CaseRecord]:
             inject_fault(task)
         kind = get_kind(tasks[0].kind)
         cases = [kind.Study.model_validate(t.case) for t in tasks]
-        limits = [getattr(getattr(c, "simulation", None), "case_time_limit", None) for c in cases]
+        limits = [getattr(c, "case_time_limit", None) for c in cases]  # StudyBase: the study's or the default
         limit = None if any(lim is None for lim in limits) else sum(limits)
         with time_limit(limit):
             results = kind.run_batch(cases, tasks[0].backend) if len(cases) > 1 else [_run_one(kind, cases[0], tasks[0])]

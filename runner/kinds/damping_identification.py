@@ -22,6 +22,7 @@ from ..analysis.identification import identify_damping, read_angle_record
 from ..backends import Trajectory
 from ..paths import ROOT
 from ..study.quantities import Q
+from ..study.work import check_angle_record
 from ..study.schema import GravitySpec, PolynomialTorqueSpec, Strict, StudyBase
 from . import NATIVE, CaseResult, Kind, register_kind
 from ._build import gravity
@@ -62,6 +63,7 @@ class DampingIdentificationStudy(StudyBase):
         path = path.resolve()
         if not path.is_file():
             raise ValueError(f"data file {str(path)!r} does not exist")
+        check_angle_record(path)  # readable, columns time and theta, finite, time increasing: before anything runs
         # inside the project: stored relative to it, so manifests and case keys do not depend on the checkout
         return path.relative_to(ROOT).as_posix() if path.is_relative_to(ROOT) else str(path)
 

@@ -18,6 +18,7 @@ from .errors import Problem, StudyError
 from .expand import SweepError, apply_points, sweep_points
 from .explain import MAX_PROBLEMS, clip, problems_of, shown_value
 from .limits import Limits, current
+from .work import excess
 from .yaml_source import line_of, load_value_text, load_yaml, load_yaml_text
 
 
@@ -107,12 +108,15 @@ def _validate_cases(path: Path, raw: dict, lines: dict, overrides: dict[str, Any
     cases, problems = [], []
     for index, point in enumerate(points):
         case_data = apply_points(base, point)
+        shown = clip(", ".join(f"{k}={shown_value(v)}" for k, v in point.items()), 100)
         try:
             cases.append(adapter.validate_python(case_data, context=context))
         except ValidationError as exc:
-            shown = clip(", ".join(f"{k}={shown_value(v)}" for k, v in point.items()), 100)
             problems.extend(problems_of(exc, path, lines, case_data, overrides,
                                         context=f"sweep case {index} ({shown}): ", point_lines=point_lines))
+        else:
+            problems.extend(_work_problems(cases[-1], path, lines, limits, f"sweep case {index} ({shown}): "
+                                           if point else "", point_lines))
             if len(problems) >= MAX_PROBLEMS:
                 problems = problems[:MAX_PROBLEMS]
                 problems.append(Problem(path, None, "sweep", "... further sweep cases not checked"))
@@ -121,6 +125,19 @@ def _validate_cases(path: Path, raw: dict, lines: dict, overrides: dict[str, Any
         raise StudyError(problems)
     digest = hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()
     return Study(path=path, raw=data, spec=spec, cases=cases, points=points, content_hash=digest, overrides=overrides)
+
+
+def _work_problems(case: BaseModel, path: Path, lines: dict, limits: Limits, context: str,
+                   point_lines: dict[str, int]) -> list[Problem]:
+    """The case refused when its estimated work (runner.study.work) passes the step cap."""
+    found = excess(case, limits.max_steps)
+    if found is None:
+        return []
+    work, message = found
+    dotted = ".".join(work.where)
+    swept = [n for key, n in point_lines.items() if n and context and key.split(".")[0] == work.where[0]]
+    line = (swept or [n for n in point_lines.values() if n and context] or [line_of(lines, work.where)])[0]
+    return [Problem(path, line, dotted, context + message)]
 
 
 def find_study_files(target: Path) -> list[Path]:

@@ -187,3 +187,22 @@ class StudyBase(Strict):
     notes: str = ""
     reference: str | None = Field(None, description="reference data file under results/reference/")
     sweep: SweepSpec | None = None
+    time_limit: Annotated[float, Field(gt=0)] | None = Field(
+        None, description=f"wall-clock limit per case [s], for every kind; past it the case fails "
+                          f"(default {DEFAULT_TIME_LIMIT:g} s; a kind with a simulation section may give it there "
+                          "as simulation.time_limit instead)")
+
+    @model_validator(mode="after")
+    def _one_time_limit(self):
+        if self.time_limit is not None and getattr(getattr(self, "simulation", None), "time_limit", None) is not None:
+            raise ValueError("time_limit is given both at the top and in simulation; give one")
+        return self
+
+    @property
+    def case_time_limit(self) -> float:
+        """The wall-clock limit a case runs under: ``time_limit``, else ``simulation.time_limit``, else
+        DEFAULT_TIME_LIMIT (runner.execution.worker applies it)."""
+        if self.time_limit is not None:
+            return self.time_limit
+        own = getattr(getattr(self, "simulation", None), "time_limit", None)
+        return own if own is not None else DEFAULT_TIME_LIMIT

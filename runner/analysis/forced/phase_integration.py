@@ -17,6 +17,8 @@ from scipy.integrate import solve_ivp
 
 from fmu_src.model import PendulumJoint, compiled, rk4_step
 
+from ...backends.base import check_deadline
+
 Method = Literal["rk4", "dop853"]
 TWO_PI = 2.0 * np.pi
 
@@ -45,6 +47,7 @@ def rk4_phase_steps(rhs: Callable[[float, np.ndarray], np.ndarray], z: np.ndarra
     """``n_steps`` RK4 steps of size h in tau, step i at tau = i h from i = first_step: the one loop that
     advances an augmented state (tangent vector, fundamental matrix) of the numpy rhs in forcing phase."""
     for i in range(first_step, first_step + n_steps):
+        check_deadline(i * h)  # the case's time limit (runner.backends.base.time_limit); t here is the phase
         z = rk4_step(rhs, i * h, z, h)
     return z
 
@@ -73,6 +76,7 @@ def integrate_periods(joint: PendulumJoint, y0: np.ndarray, n_periods: int, step
     evaluated on the same grid, integrating each case of the batch on its own.
     """
     omega = forcing_frequency(joint)
+    check_deadline(float(np.max(tau0 / np.asarray(omega))))  # a batch runs whole; its time limit is checked between calls
     shape = batch_shape(joint)
     y = broadcast_state(y0, shape)
     if steps_per_period % sample_every:
