@@ -133,8 +133,12 @@ def excess(case: Any, max_steps: float) -> tuple[Work, str] | None:
     work = estimate(case)
     if work is None or not np.isfinite(work.steps) or work.steps <= max_steps:
         return None
-    return work, (f"this case takes about {work.steps:.3g} integration steps, more than the limit of "
-                  f"{max_steps:.3g}; lower {work.lower}, or raise the limit with --max-steps")
+    return work, (f"this case takes about {_count(work.steps)} integration steps, more than the limit of "
+                  f"{_count(max_steps)}; lower {work.lower}, or raise the limit with --max-steps")
+
+
+def _count(n: float) -> str:
+    return f"{n:,.0f}" if n < 1e7 else f"{n:.3g}"
 
 
 # --- data files a study names --------------------------------------------------------------
