@@ -75,6 +75,18 @@ def test_a_case_past_its_time_limit_is_a_failed_case_with_a_timeout_message(tmp_
         assert code == 0
 
 
+@pytest.mark.parametrize("kind", ["backbone", "damping_identification", "hbm_vs_time", "amplitude_sweep"])
+def test_thesis_cases_of_other_kinds_past_a_tiny_limit_fail_with_a_timeout_message(tmp_path, kind):
+    """The integrators these kinds use check the limit (harmonic balance continuation, the identification's
+    simulations, the forced-phase RK4): a limit of 0.1 ms stops every case at its first check."""
+    code = main(["run", str(PER_KIND[kind]), "--out", str(tmp_path), "-q", "--set", "time_limit=0.0001"])
+    (folder,) = [p for p in tmp_path.iterdir() if p.is_dir()]
+    cases = pd.read_parquet(folder / "cases.parquet")
+    assert code == 1
+    assert set(cases["status"]) == {"failed"}
+    assert all("exceeded its time limit" in e for e in cases["error"]), list(cases["error"])
+
+
 def test_a_simulation_time_limit_still_counts_and_two_are_refused():
     text = """\
 name: s

@@ -25,6 +25,8 @@ from scipy.optimize import least_squares
 
 from fmu_src.model import Gravity, PendulumJoint, PolynomialTorque
 
+from ..backends.base import check_deadline
+
 RTOL, ATOL = 1e-11, 1e-14  # DOP853 tolerances of the model simulations
 RELATIVE_STEP = 1e-6  # forward-difference step of the Jacobian, relative to each parameter
 
@@ -69,6 +71,7 @@ def simulate_free_vibration(model: PendulumJoint, time: np.ndarray, theta0, omeg
     y0 = np.stack([np.broadcast_to(theta0, (n,)), np.broadcast_to(omega0, (n,))]).astype(float)
 
     def rhs(t, flat):
+        check_deadline(t)  # the case's time limit (runner.backends.base.time_limit)
         return model.rhs(t, flat.reshape(2, n)).reshape(-1)
 
     sol = solve_ivp(rhs, (float(time[0]), float(time[-1])), y0.reshape(-1), method="DOP853",

@@ -30,6 +30,7 @@ from scipy.optimize import brentq
 
 from fmu_src.model import PendulumJoint, restoring, tangent_stiffness
 
+from ..backends.base import check_deadline
 from .forced.phase_integration import TWO_PI, rk4_phase_steps
 from .hbm import Fold
 
@@ -192,6 +193,7 @@ def continue_branch(joint: PendulumJoint, omega_start: float, omega_end: float, 
     points, tangents = [Y], [tangent]
     stopped = "max_points"
     while len(points) < max_points:
+        check_deadline(len(points), "continuation point", "")  # the case's time limit
         Y_new = _correct(hb, Y + ds * tangent, tangent, scale, newton_tol)
         if Y_new is None:
             ds *= 0.5
@@ -351,6 +353,7 @@ def backbone_branch(joint: PendulumJoint, peaks: np.ndarray, harmonics: int = 7,
     a[1], w, current = peaks[0] * 1e-3, np.sqrt(k0), peaks[0] * 1e-3
     coeffs, omegas = [], []
     for target in peaks:
+        check_deadline(float(target), "amplitude", "rad")  # the case's time limit (runner.backends.base.time_limit)
         step = target - current
         while current < target:
             nxt = min(target, current + step)

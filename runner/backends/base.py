@@ -95,10 +95,11 @@ def time_limit(seconds: float | None):
         _deadline.reset(token)
 
 
-def check_deadline(t: float) -> None:
+def check_deadline(t: float, what: str = "simulated t", unit: str = "s") -> None:
+    """Raise CaseTimeout past the deadline of ``time_limit``; ``t`` (a ``what`` in ``unit``) says where."""
     deadline = _deadline.get()
     if deadline is not None and time.monotonic() > deadline:
-        raise CaseTimeout(f"case exceeded its time limit (stopped at simulated t = {t:.6g} s)")
+        raise CaseTimeout(f"case exceeded its time limit (stopped at {what} = {t:.6g} {unit})")
 
 
 class Backend(Protocol):

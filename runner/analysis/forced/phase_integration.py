@@ -47,7 +47,7 @@ def rk4_phase_steps(rhs: Callable[[float, np.ndarray], np.ndarray], z: np.ndarra
     """``n_steps`` RK4 steps of size h in tau, step i at tau = i h from i = first_step: the one loop that
     advances an augmented state (tangent vector, fundamental matrix) of the numpy rhs in forcing phase."""
     for i in range(first_step, first_step + n_steps):
-        check_deadline(i * h)  # the case's time limit (runner.backends.base.time_limit); t here is the phase
+        check_deadline(i * h, "forcing phase", "rad")  # the case's time limit (runner.backends.base.time_limit)
         z = rk4_step(rhs, i * h, z, h)
     return z
 
