@@ -343,7 +343,7 @@ fit: {{parameters: B_a_y}}
 
 def test_identification_data_path_is_resolved_against_the_study_folder(tmp_path):
     (tmp_path / "sub").mkdir()
-    (tmp_path / "sub" / "rec.csv").write_text("time,theta\n0,0.1\n1,0.0\n")
+    (tmp_path / "sub" / "rec.csv").write_text("time,theta\n0,0.1\n1,0.0\n2,-0.1\n")  # 3 rows: the fewest a record may have
     raw = {"name": "x", "kind": "damping_identification", "data": "rec.csv",
            "model": {"inertia": 1.0, "torque": {"law": "polynomial", "a": 1.0}}}
     spec = study_adapter().validate_python(raw, context={"study_dir": str(tmp_path / "sub")})
