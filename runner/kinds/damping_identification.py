@@ -22,8 +22,8 @@ from ..analysis.identification import identify_damping, read_angle_record
 from ..backends import Trajectory
 from ..paths import ROOT
 from ..study.quantities import Q
-from ..study.work import check_angle_record
 from ..study.schema import GravitySpec, PolynomialTorqueSpec, Strict, StudyBase
+from ..study.work import check_angle_record
 from . import NATIVE, CaseResult, Kind, register_kind
 from ._build import gravity
 

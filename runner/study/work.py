@@ -14,10 +14,11 @@ The estimates live here, keyed by kind name, so that the kinds' modules stay as 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 from functools import lru_cache
-from typing import Any, Callable
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -27,15 +28,6 @@ class Work:
     steps: float  # integration steps (or equivalent evaluations) the case takes at most
     where: tuple[str, ...]  # the section the error is reported at
     lower: str  # the fields that set the count
-
-
-def _get(case: Any, dotted: str, default: Any = None) -> Any:
-    node = case
-    for part in dotted.split("."):
-        node = getattr(node, part, None)
-        if node is None:
-            return default
-    return node
 
 
 def _forced_response(c) -> Work:
@@ -104,7 +96,8 @@ def _sea_dynamics(c) -> Work | None:
 def _damping_identification(c) -> Work:
     # least squares: each Jacobian is 1 + p simulations over the record; ~100 of them at most in practice
     params = 1 + (2 if c.fit.parameters == "B_a_y" else 0) + (1 if c.fit.fit_initial_angle else 0)
-    return Work(100 * (1 + params) * record_rows(c.data), ("data",), "the number of rows of the data file (a shorter record)")
+    return Work(100 * (1 + params) * record_rows(c.data), ("data",),
+                "the number of rows of the data file (a shorter record)")
 
 
 def _simulation(c) -> Work | None:
@@ -123,7 +116,9 @@ ESTIMATES: dict[str, Callable[[Any], Work | None]] = {
 
 
 def estimate(case: Any) -> Work | None:
-    """The work ``case`` (a validated study model) asks for; None where nothing bounds it but its time limit."""
+    """The work ``case`` (a validated study model) asks for; None where nothing bounds it but its time limit.
+
+    A kind missing from ESTIMATES is estimated by its ``simulation`` section, if it has one."""
     fn = ESTIMATES.get(getattr(case, "kind", ""), _simulation)
     return fn(case)
 
@@ -131,7 +126,7 @@ def estimate(case: Any) -> Work | None:
 def excess(case: Any, max_steps: float) -> tuple[Work, str] | None:
     """(work, message) when ``case`` asks for more than ``max_steps``; None otherwise."""
     work = estimate(case)
-    if work is None or not np.isfinite(work.steps) or work.steps <= max_steps:
+    if work is None or work.steps <= max_steps:
         return None
     return work, (f"this case takes about {_count(work.steps)} integration steps, more than the limit of "
                   f"{_count(max_steps)}; lower {work.lower}, or raise the limit with --max-steps")
@@ -171,7 +166,7 @@ def _checked_rows(path: str, mtime_ns: int, size: int) -> int:  # keyed by mtime
         time, theta = read_angle_record(path)
     except (ValueError, KeyError, OSError, UnicodeDecodeError, ArithmeticError) as exc:
         raise ValueError(f"data file {path!r}: {_short(exc, path)}") from None
-    except Exception as exc:  # a parser's own error type (pandas, pyarrow): still the file's fault
+    except Exception as exc:  # noqa: BLE001 - a parser's or unit library's own error type: still the file's fault
         raise ValueError(f"data file {path!r} cannot be read ({type(exc).__name__}: {_short(exc)})") from None
     if time.size < 3:
         raise ValueError(f"data file {path!r} has {time.size} rows; a fit needs at least 3")
