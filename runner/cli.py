@@ -63,7 +63,7 @@ def _version() -> str:
 
 
 def _clip(text: str) -> str:
-    from .study.errors import _printable
+    from .study.problems import _printable
 
     text = " ".join(_printable(text).split())
     return text if len(text) <= MAX_MESSAGE_CHARS else text[: MAX_MESSAGE_CHARS - 3] + "..."

@@ -35,7 +35,7 @@ def check_outputs(studies, out: Path) -> None:
     """Every study's folder can be written: its name is not reserved, no symlink is in the way (exit 2 first)."""
     from .store import StoreError, StudyStore
     from .study import StudyError
-    from .study.errors import Problem
+    from .study.problems import Problem
 
     problems = []
     for study in studies:

@@ -58,7 +58,7 @@ def _handle(args) -> int:
     from ..progress import begin_run, finished_line
     from ..run import run_study
     from ..study import StudyError, parse_override
-    from ..study.errors import Problem
+    from ..study.problems import Problem
 
     if args.workers is not None and args.workers < 1:
         raise ValueError("--workers must be >= 1")

@@ -14,7 +14,7 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError, model_validator
 
-from ..study.errors import Problem, StudyError
+from ..study.problems import Problem, StudyError
 from ..study.yaml_source import line_of, load_yaml
 
 from ..paths import REFERENCE_DIR  # re-exported

@@ -22,7 +22,7 @@ from ..reference.evaluate import StudyResults, evaluate_claims
 from ..reference.verdicts_file import ClaimVerdict, StudyVerdicts
 from ..frames import distinct_values
 from ..store import atomic_write_bytes
-from ..study.errors import StudyError
+from ..study.problems import StudyError
 from ..wording import counted
 from . import html as h
 from .claim_table import SCRIPT, VERDICT_HEADERS, verdict_rows, verdict_table

@@ -13,7 +13,7 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from .errors import Problem
+from .problems import Problem
 from .limits import suggest
 from .yaml_source import line_of
 

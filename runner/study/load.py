@@ -14,7 +14,7 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from .errors import Problem, StudyError
+from .problems import Problem, StudyError
 from .expand import SweepError, apply_points, sweep_points
 from .explain import MAX_PROBLEMS, clip, problems_of, shown_value
 from .limits import Limits, current

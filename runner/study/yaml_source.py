@@ -19,7 +19,7 @@ from typing import Any
 
 import yaml
 
-from .errors import Problem, StudyError
+from .problems import Problem, StudyError
 
 PathKey = tuple[Any, ...]
 
