@@ -161,6 +161,7 @@ def fmu_frequency_sweep(joint: PendulumJoint, omegas: np.ndarray, settle_periods
     amp1, ph, resid, mism = (np.empty_like(amp) for _ in range(4))
     finals = np.empty((n, 2) + full)
     used = np.zeros((n,) + full, dtype=int)
+    ok = np.zeros((n,) + full, dtype=bool)
     scale = np.full(full, np.nan)
     phase0 = float(np.asarray(joint.forcing.phase).flat[0])
     previous = None
@@ -180,15 +181,17 @@ def fmu_frequency_sweep(joint: PendulumJoint, omegas: np.ndarray, settle_periods
             strobe = scaled_strobe(m.strobe, pair)
             size = np.where(m.amplitude > 0, m.amplitude, 1.0)
             mism[i] = np.max(np.linalg.norm(np.diff(strobe, axis=0), axis=1), axis=0) / size
+        # settled before the cap, as the native sweep judges it (an unsettled point is no branch point)
+        ok[i] = resid[i] <= settle_tol if settle_tol is not None else np.isfinite(resid[i])
         previous, state = carried, traj.y[-1]
         scale = np.where(np.isfinite(m.amplitude) & (m.amplitude > 0), m.amplitude, 1.0)
         amp[i], amp1[i], ph[i], finals[i] = m.amplitude, m.first_harmonic, m.phase, state
     down = slice(None, None, -1)
     return FrequencySweep(
         omega=omegas,
-        up=SweepDirection(amp[:, 0], amp1[:, 0], ph[:, 0], finals[:, :, 0], resid[:, 0], mism[:, 0]),
+        up=SweepDirection(amp[:, 0], amp1[:, 0], ph[:, 0], finals[:, :, 0], resid[:, 0], mism[:, 0], ok[:, 0]),
         down=SweepDirection(amp[down, 1], amp1[down, 1], ph[down, 1], finals[down, :, 1], resid[down, 1],
-                            mism[down, 1]),
+                            mism[down, 1], ok[down, 1]),
         settle_periods=used,
     )
 
