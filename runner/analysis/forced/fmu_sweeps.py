@@ -23,7 +23,7 @@ from .fmu_periods import FmuLanes
 from .measures import measure_trajectory
 from .phase_integration import TWO_PI, batch_shape, broadcast_state
 from .poincare import scaled_strobe, settle_residual, stroboscopic_period
-from .sweep import PREDICTOR_REACH, FrequencySweep, SweepDirection, paired_forcing
+from .sweep import FrequencySweep, SweepDirection, paired_forcing, predict_state
 
 
 FD_STEP = 1e-6  # central-difference step of the period map, relative to the attractor size
@@ -170,9 +170,7 @@ def fmu_frequency_sweep(joint: PendulumJoint, omegas: np.ndarray, settle_periods
         cap = initial_settle_periods if (i == 0 and initial_settle_periods is not None) else settle_periods
         carried = state
         if predictor and previous is not None:
-            step = state - previous
-            size = np.linalg.norm(scaled_strobe(step[None], pair)[0], axis=0) / scale
-            state = np.where(np.isfinite(size) & (size <= PREDICTOR_REACH), state + step, state)
+            state = predict_state(previous, state, pair, scale)
         with np.errstate(over="ignore", invalid="ignore"), FmuLanes(case, state, steps_per_period, fmu) as lanes:
             used[i], resid[i] = _settle(lanes, pair, cap, settle_tol, check_every, scale)
             traj = lanes.advance(measure_periods, 1)

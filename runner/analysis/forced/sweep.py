@@ -98,7 +98,7 @@ def frequency_sweep(joint: PendulumJoint, omegas: np.ndarray, settle_periods: in
         cap = initial_settle_periods if (i == 0 and initial_settle_periods is not None) else settle_periods
         carried = state
         if predictor and previous is not None:
-            state = _predict(previous, state, pair, scale)
+            state = predict_state(previous, state, pair, scale)
         with np.errstate(over="ignore", invalid="ignore"):
             state, used[i], resid[i] = settle(case, state, pair, cap, steps_per_period, method, rtol, atol,
                                                settle_tol, check_every, scale, shoot)
@@ -125,7 +125,7 @@ def frequency_sweep(joint: PendulumJoint, omegas: np.ndarray, settle_periods: in
 PREDICTOR_REACH = 0.25  # largest secant step applied, relative to the amplitude
 
 
-def _predict(previous: np.ndarray, state: np.ndarray, omega: np.ndarray, scale: np.ndarray) -> np.ndarray:
+def predict_state(previous: np.ndarray, state: np.ndarray, omega: np.ndarray, scale: np.ndarray) -> np.ndarray:
     """state + (state - previous) where that secant step is small against the amplitude (lanes finite)."""
     step = state - previous
     size = np.linalg.norm(scaled_strobe(step[None], omega)[0], axis=0) / scale
