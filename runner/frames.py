@@ -16,10 +16,11 @@ from typing import Any
 import pandas as pd
 import pyarrow.parquet as pq
 
+from .execution.records import MANIFEST_COLUMNS
 from .store import META_KEY, STUDY_COLUMN, StudyStore
 
-# manifest columns that describe the run of a case, neither parameters nor results
-BOOKKEEPING = (STUDY_COLUMN, "case", "status", "error", "wall_time_s", "cached", "key")
+# manifest columns that describe the run of a case, neither parameters nor results (CaseRecord's, defined once)
+BOOKKEEPING = (STUDY_COLUMN, *MANIFEST_COLUMNS)
 UNITS_NAME = "units.json"  # per study folder: column -> unit of the manifest and of the case files
 
 
