@@ -5,7 +5,7 @@ T = 1 N m, gravity off), w from 0.8 to 4.5 rad/s (100 points, one hysteresis loo
 steps per period, a fixed 40 settling periods at each frequency (the same work on both
 paths: no adaptive stop that rounding could move) and 4 measured periods. Native:
 ``forced.sweep.frequency_sweep`` (compiled RK4 kernels, the two directions one batch);
-FMU: ``forced.fmu_sweeps.fmu_frequency_sweep`` (FMPy on CompliantJoint.fmu, one instance,
+FMU: ``forced.sweep.frequency_sweep`` on ``fmu_periods.FmuEngine`` (FMPy on CompliantJoint.fmu, one instance,
 the two directions as FMU state snapshots, one fmi2DoStep per period while settling, one per
 RK4 step while measuring). The two are timed in interleaved rounds; the ratio is FMU / native
 of the same round's figures (min and median over rounds). The amplitudes are compared too.
@@ -24,7 +24,7 @@ import numpy as np
 from _common import machine
 
 from fmu_src.model import Gravity, Harmonic, PendulumJoint, PolynomialTorque
-from runner.analysis.forced.fmu_sweeps import fmu_frequency_sweep
+from runner.analysis.forced.fmu_periods import FmuEngine
 from runner.analysis.forced.sweep import frequency_sweep
 
 JOINT = PendulumJoint(1.0, 0.1, PolynomialTorque(1.0, 1.0), Gravity("off"), Harmonic(1.0, 1.0, 0.0))
@@ -36,7 +36,7 @@ SETTINGS = dict(settle_periods=40, measure_periods=4, steps_per_period=48, initi
 def main(rounds: int = 5) -> None:
     print(machine())
     methods = {"native": lambda: frequency_sweep(JOINT, OMEGAS, **SETTINGS),
-               "fmu": lambda: fmu_frequency_sweep(JOINT, OMEGAS, fmu="c", **SETTINGS)}
+               "fmu": lambda: frequency_sweep(JOINT, OMEGAS, engine=FmuEngine("c"), **SETTINGS)}
     results = {name: fn() for name, fn in methods.items()}  # warm-up: compile, build, load the FMU
     times = {name: [] for name in methods}
     for _ in range(rounds):

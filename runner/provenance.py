@@ -66,6 +66,19 @@ def versions() -> dict[str, str]:
     return out
 
 
+def fmu_provenance(cases_by_backend: dict[str, list[int]]) -> dict[str, Any]:
+    """The FMUs a study ran on (a result names the FMU it came from): per backend that runs one (it has an
+    ``identity()``), the file, SHA-256, FMI version and model identifier, and the cases run on it."""
+    from .backends import get_backend
+
+    fmus = {}
+    for name in sorted(cases_by_backend):
+        identity = getattr(get_backend(name), "identity", None)
+        if identity is not None:
+            fmus[name] = {**identity(), "cases": cases_by_backend[name]}
+    return {"fmu_sha256": {n: f["sha256"] for n, f in fmus.items()}, "fmus": fmus} if fmus else {}
+
+
 def provenance(study_path: Path, content_hash: str, started: str, finished: str, extra: dict[str, Any]) -> dict[str, Any]:
     return {
         "study_file": str(study_path),

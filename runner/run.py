@@ -11,7 +11,7 @@ import os
 from .execution import FAULT_ENV, CaseTask, Outcome, RunOptions, case_key, execute
 from .execution.records import MANIFEST_COLUMNS, MANIFEST_UNITS
 from .progress import study_progress
-from .provenance import now, provenance
+from .provenance import fmu_provenance, now, provenance
 from .store import StoredStudy, StudyStore
 from .study import Study
 from .frames import UNITS_NAME, study_units
@@ -105,17 +105,14 @@ def _run_locked(study: Study, store: StudyStore, opts: RunOptions) -> StudySumma
 
 
 def _fmu_checksums(study: Study, backend: str | None) -> dict[str, Any]:
-    """SHA-256 of each FMU the study ran on (architecture: FMU results name the FMU they came from);
-    a backend that runs an FMU says so by having a ``checksum()``."""
-    from .backends import get_backend
-
-    names = {backend} if backend else {getattr(getattr(c, "simulation", None), "backend", None) for c in study.cases}
-    sums = {}
-    for name in sorted(n for n in names if n):
-        checksum = getattr(get_backend(name), "checksum", None)
-        if checksum is not None:
-            sums[name] = checksum()
-    return {"fmu_sha256": sums} if sums else {}
+    """The FMUs the study ran on, with the cases on each (``provenance.fmu_provenance``): a case runs on the
+    run's --backend, else its own simulation.backend, else native; a backend comparison on all of its backends."""
+    used: dict[str, list[int]] = {}
+    for i, case in enumerate(study.cases):
+        own = backend or getattr(getattr(case, "simulation", None), "backend", None) or "native"
+        for name in dict.fromkeys([own, *getattr(case, "backends", ())]):
+            used.setdefault(name, []).append(i)
+    return fmu_provenance(used)
 
 
 def _manifest_records(outcome: Outcome, params: list[dict], units: dict[str, str]) -> list[dict[str, Any]]:

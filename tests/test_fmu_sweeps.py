@@ -8,7 +8,10 @@ for the sweeps, 1e-8 of the attractor for the forced periods, far looser than wh
 
 from __future__ import annotations
 
+import hashlib
+import json
 import shutil
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -17,9 +20,9 @@ from fmu_src.model import Gravity, Harmonic, PendulumJoint, PolynomialTorque
 from fmu_support import built_fmus
 from runner.analysis.basins import basin_map
 from runner.analysis.classify import run_forced
-from runner.analysis.forced.fmu_periods import fmu_integrate_periods
-from runner.analysis.forced.fmu_sweeps import (fmu_amplitude_sweep, fmu_basin_map, fmu_frequency_sweep,
-                                               fmu_run_forced)
+from runner.analysis.forced.fmu_periods import FD_FLOQUET, FmuEngine, FmuLanes, fmu_integrate_periods
+from runner.analysis.forced.period_lanes import RK4
+from runner.analysis.forced.period_map import fd_floquet_exponent
 from runner.analysis.forced.phase_integration import integrate_periods
 from runner.analysis.forced.sweep import amplitude_sweep, frequency_sweep
 from runner.kinds.frequency_sweep import hysteresis_interval, jump_frequencies
@@ -54,11 +57,38 @@ def test_periods_of_a_batch_equal_native_rk4(fmus):
     assert np.max(np.abs(fmu.y - native.y)) < 1e-10 * np.max(np.abs(native.y))
 
 
+def test_set_state_restarts_the_lanes_it_changes_and_leaves_the_others_running(fmus):
+    """A lane set is continued by ``advance`` and restarted by ``set_state``: lane 0 (unchanged) must go on as
+    one unbroken native run, lane 1 (moved) as a native run from its new state."""
+    y0, moved = np.array([1.8, 0.0]), np.array([-0.4, 2.0])
+    with FmuLanes(FIG4_11_12, y0, 64, fmus["c"]) as lanes:
+        lanes.advance(3, 64)
+        lanes.set_state(np.stack([lanes.state[:, 0], moved], axis=1))
+        end = lanes.advance(2, 64).y[-1]
+    whole = integrate_periods(FIG4_11_12, y0, 5, 64, sample_every=64).y[-1]
+    one = replace(FIG4_11_12, forcing=replace(FIG4_11_12.forcing, frequency=1.85))
+    fresh = integrate_periods(one, moved, 2, 64, sample_every=64).y[-1]
+    np.testing.assert_allclose(end[:, 0], whole[:, 0], rtol=1e-10)
+    np.testing.assert_allclose(end[:, 1], fresh, rtol=1e-10)
+
+
+def test_finite_difference_floquet_equals_the_variational_monodromy_on_native_lanes():
+    """The central-difference Jacobian of the period map (what an FMU gets) against the exact tangent dynamics
+    of the same RK4 map (``floquet_exponent``), on the period-1 and period-3 orbits of Figs. 4.11-4.12."""
+    run = run_forced(FIG4_11_12, np.array([1.8, 0.0]), 300, 64, 128, 16, 1e-6, lyapunov_periods=10,
+                     sample_every=128)
+    assert run.lyapunov_method == "floquet"
+    periods = np.array([p.period for p in run.periods])
+    scales = np.array([p.scale for p in run.periods])
+    fd = fd_floquet_exponent(RK4, FIG4_11_12, run.window.y[-1], periods, scales, 128)
+    np.testing.assert_allclose(fd.exponent, run.lyapunov.exponent, rtol=1e-6)
+
+
 def test_forced_periods_equal_native_on_period1_and_period3_cases(fmus):
     """Fig. 4.11 (w = 2.1: period 1) and Fig. 4.12 (w = 1.85: period 3 on RK4 at 128 steps per period)."""
     args = (np.array([1.8, 0.0]), 300, 64, 128, 16, 1e-6)
     native = run_forced(FIG4_11_12, *args, lyapunov_periods=0, sample_every=128)
-    fmu = fmu_run_forced(FIG4_11_12, *args, sample_every=128, fmu=fmus["c"])
+    fmu = run_forced(FIG4_11_12, *args, lyapunov_periods=10, sample_every=128, engine=FmuEngine(fmus["c"]))
     assert [p.period for p in native.periods] == [1, 3]
     assert [p.period for p in fmu.periods] == [1, 3]
     assert fmu.settled_at == native.settled_at
@@ -66,7 +96,7 @@ def test_forced_periods_equal_native_on_period1_and_period3_cases(fmus):
     assert np.max(np.abs(fmu.window.y - native.window.y)) < 1e-8 * size
     # the exponent from finite differences of the FMU's period map against the variational monodromy
     native_floquet = run_forced(FIG4_11_12, *args, lyapunov_periods=10, sample_every=128).lyapunov
-    assert fmu.lyapunov_method == "floquet (finite differences)"
+    assert fmu.lyapunov_method == FD_FLOQUET
     np.testing.assert_allclose(fmu.lyapunov.exponent, native_floquet.exponent, rtol=1e-5)
     assert np.all(native_floquet.exponent < 0)
 
@@ -74,7 +104,7 @@ def test_forced_periods_equal_native_on_period1_and_period3_cases(fmus):
 def test_hardening_frequency_sweep_through_the_c_fmu_equals_native(fmus):
     w = np.linspace(0.8, 4.5, 12)
     native = frequency_sweep(HARDENING, w, **SWEEP)
-    fmu = fmu_frequency_sweep(HARDENING, w, fmu=fmus["c"], **SWEEP)
+    fmu = frequency_sweep(HARDENING, w, engine=FmuEngine(fmus["c"]), **SWEEP)
     jumps = jump_frequencies(w, native.up.amplitude, native.down.amplitude, 0.05)
     assert np.all(np.isfinite(jumps))  # both jumps inside the grid: the comparison below includes them
     assert jump_frequencies(w, fmu.up.amplitude, fmu.down.amplitude, 0.05) == jumps
@@ -94,7 +124,7 @@ def test_pythonfmu_runs_a_shorter_sweep_like_native(fmus):
     kw = dict(settle_periods=80, measure_periods=2, steps_per_period=32, initial_settle_periods=80,
               settle_tol=1e-6, check_every=5, predictor=True)
     native = frequency_sweep(HARDENING, w, **kw)
-    fmu = fmu_frequency_sweep(HARDENING, w, fmu=fmus["py"], **kw)
+    fmu = frequency_sweep(HARDENING, w, engine=FmuEngine(fmus["py"]), **kw)
     for d in ("up", "down"):
         np.testing.assert_allclose(getattr(fmu, d).amplitude, getattr(native, d).amplitude, rtol=1e-6)
     np.testing.assert_array_equal(fmu.settle_periods, native.settle_periods)
@@ -106,13 +136,13 @@ def test_amplitude_sweep_and_basins_through_the_c_fmu_match_native(fmus):
     amps = np.array([2.0, 2.75, 4.0])
     args = (amps, np.array([1.8, 0.0]), 64, 150, 60, 17, 8, 1e-5)
     pts_n, per_n = amplitude_sweep(joint, *args)
-    pts_f, per_f = fmu_amplitude_sweep(joint, *args, fmu=fmus["c"])
+    pts_f, per_f = amplitude_sweep(joint, *args, engine=FmuEngine(fmus["c"]))
     np.testing.assert_array_equal(per_f, per_n)
     assert np.max(np.abs(pts_f - pts_n)) < 1e-8 * np.max(np.abs(pts_n))
     forced = PendulumJoint(1.0, 0.1, PolynomialTorque(1.0, 1.0), Gravity("off"), Harmonic(1.0, 2.2, 0.0))
     grid = (np.linspace(-3, 3, 4), np.linspace(-3, 3, 3), 100, 17, 32, 4, 1e-5, 1e-3, 1e3)
     nat = basin_map(forced, *grid)
-    fmu = fmu_basin_map(forced, *grid, fmu=fmus["c"])
+    fmu = basin_map(forced, *grid, engine=FmuEngine(fmus["c"]))
     np.testing.assert_array_equal(fmu.labels, nat.labels)
     assert len(nat.attractors) == 2  # the two branches of the hysteresis loop at 2.2 rad/s
     assert [a.period for a in fmu.attractors] == [a.period for a in nat.attractors]
@@ -150,6 +180,13 @@ hbm: {{one_term: false}}
 """
 
 
+def _sha256_of_backend_fmu(kind: str) -> str:
+    """SHA-256 of the FMU file the ``fmu`` ("c") or ``fmu_py`` ("py") backend runs, read here on its own."""
+    from runner.backends.fmu import FMU_FILES, cache_dir
+
+    return hashlib.sha256((cache_dir() / FMU_FILES[kind]).read_bytes()).hexdigest()
+
+
 @pytest.mark.parametrize("text", [FORCED_STUDY, SWEEP_STUDY], ids=["forced_response", "frequency_sweep"])
 def test_cjoint_run_backend_fmu_gives_the_native_manifest(fmus, write_study, tmp_path, text):
     import pandas as pd
@@ -163,6 +200,10 @@ def test_cjoint_run_backend_fmu_gives_the_native_manifest(fmus, write_study, tmp
                      "--backend", backend]) == 0
         frames[backend] = m = pd.read_parquet(tmp_path / "out" / f"s_{backend}" / "cases.parquet")
         assert (m["status"] == "ok").all(), m["error"].tolist()
+        prov = json.loads((tmp_path / "out" / f"s_{backend}" / "provenance.json").read_text())
+        assert set(prov.get("fmus", {})) == ({"fmu"} if backend == "fmu" else set())
+    assert prov["fmus"]["fmu"]["cases"] == list(range(len(frames["fmu"])))
+    assert prov["fmus"]["fmu"]["sha256"] == _sha256_of_backend_fmu("c") == prov["fmu_sha256"]["fmu"]
     nat, fmu = frames["native"], frames["fmu"]
     if "response" in nat:
         assert list(fmu["response"]) == list(nat["response"]) == ["period-1", "period-3"]
@@ -221,6 +262,13 @@ def test_backend_comparison_reports_the_largest_difference_per_quantity(fmus, wr
     assert same["quantities_compared"] > 20 and bool(same["labels_agree"])
     assert same["max_rel_diff"] < 1e-6 and same["max_rel_diff_fmu_py"] < 1e-6
     assert same["rdiff_lyapunov_exponent"] < 1e-5  # period 1 at 2.2 rad/s: Floquet by differences on the FMUs
+    # the FMUs the comparison ran on, named in its provenance (the case ran on both)
+    fmus_used = json.loads((out / "same" / "provenance.json").read_text())["fmus"]
+    assert set(fmus_used) == {"fmu", "fmu_py"}
+    for backend, kind, name in (("fmu", "c", "CompliantJoint.fmu"), ("fmu_py", "py", "CompliantJointPy.fmu")):
+        entry = fmus_used[backend]
+        assert (entry["file"], entry["fmi_version"], entry["cases"]) == (name, "2.0", [0])
+        assert entry["sha256"] == _sha256_of_backend_fmu(kind) and entry["model_identifier"]
     table = pd.read_parquet(out / "same" / "cases" / "case-0000.parquet")
     assert set(table["backend"]) == {"native", "fmu", "fmu_py"}
     coarse = pd.read_parquet(out / "coarse" / "cases.parquet").iloc[0]

@@ -18,7 +18,7 @@ import numpy as np
 from fmu_src.model import PendulumJoint
 
 from .classify import stroboscopic_period
-from .forced.phase_integration import integrate_periods
+from .forced.period_lanes import RK4, PeriodEngine
 
 NOT_PERIODIC = -1
 DIVERGED = -2
@@ -43,21 +43,25 @@ class Basins:
 
 def basin_map(joint: PendulumJoint, theta0: np.ndarray, omega0: np.ndarray, transient_periods: int = 300,
               window_periods: int = 40, steps_per_period: int = 128, max_period: int = 8,
-              rtol: float = 1e-5, match_rtol: float = 1e-4, escape: float = 1e6) -> Basins:
+              rtol: float = 1e-5, match_rtol: float = 1e-4, escape: float = 1e6,
+              engine: PeriodEngine = RK4) -> Basins:
     """Which attractor each initial condition (theta0[i], omega0[j]) ends on, for a scalar joint.
 
     ``rtol``: periodicity test of each initial condition; ``match_rtol``: distance (relative
     to the largest attractor) within which two cycles are the same attractor.
-    ``escape``: |theta| above this counts as diverged (and is frozen so the batch stays finite).
+    ``escape``: |theta| above this counts as diverged (and goes on from rest so the batch stays
+    finite; an FMU stops such a lane where it passes ``escape``). Every initial condition is a
+    lane of one batch of ``engine``.
     """
     theta0, omega0 = np.asarray(theta0, dtype=float), np.asarray(omega0, dtype=float)
     th, om = np.meshgrid(theta0, omega0)
     y0 = np.stack([th.ravel(), om.ravel()])
-    settle = integrate_periods(joint, y0, transient_periods, steps_per_period, sample_every=steps_per_period)
-    y_end = settle.y[-1]
-    diverged = ~np.all(np.isfinite(y_end), axis=0) | (np.abs(y_end[0]) > escape)
-    y_end = np.where(diverged, 0.0, y_end)
-    window = integrate_periods(joint, y_end, window_periods, steps_per_period, sample_every=1)
+    with engine.lanes(joint, y0, steps_per_period, escape) as lanes:
+        settle = lanes.advance(transient_periods, steps_per_period)
+        y_end = settle.y[-1]
+        diverged = ~np.all(np.isfinite(y_end), axis=0) | (np.abs(y_end[0]) > escape)
+        lanes.set_state(np.where(diverged, 0.0, y_end))
+        window = lanes.advance(window_periods)
     strobe = window.y[::steps_per_period]  # (n_points, 2, n_ic)
     sizes = np.max(np.ptp(window.y, axis=0), axis=0)  # attractor extent per initial condition
     scale = float(np.max(sizes[~diverged])) if np.any(~diverged) else 1.0

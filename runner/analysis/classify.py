@@ -15,9 +15,10 @@ import numpy as np
 
 from fmu_src.model import PendulumJoint
 
-from .forced.phase_integration import PhaseTrajectory, integrate_periods
+from .forced.period_lanes import RK4, PeriodEngine
+from .forced.phase_integration import PhaseTrajectory
 from .forced.poincare import PeriodResult, stroboscopic_period
-from .lyapunov import LyapunovEstimate, floquet_exponent, largest_lyapunov
+from .lyapunov import LyapunovEstimate
 
 
 @dataclass(frozen=True)
@@ -56,7 +57,9 @@ class ForcedRun:
     settled_at: list[int | None]  # first stroboscopic index (from t = 0) from which the period repeats
     lyapunov: LyapunovEstimate | None
     steps_per_period: int
-    lyapunov_method: str = "benettin"  # "floquet" (all cases periodic), "benettin" (running average) or "none"
+    # "floquet" (all cases periodic), "benettin" (running average), "none", or the engine's own (an FMU's
+    # "floquet (finite differences)")
+    lyapunov_method: str = "benettin"
 
     @property
     def strobe(self) -> np.ndarray:
@@ -66,7 +69,7 @@ class ForcedRun:
 def run_forced(joint: PendulumJoint, y0: np.ndarray, transient_periods: int = 500, window_periods: int = 64,
                steps_per_period: int = 256, max_period: int = 16, rtol: float = 1e-6,
                lyapunov_periods: int | None = 1000, sample_every: int = 1,
-               floquet_for_periodic: bool = True) -> ForcedRun:
+               floquet_for_periodic: bool = True, engine: PeriodEngine = RK4) -> ForcedRun:
     """Integrate every case of a (batched) joint, classify its stroboscopic map, estimate its exponent.
 
     Each case's attractor size is the extent of its window trajectory; its period is the
@@ -77,13 +80,14 @@ def run_forced(joint: PendulumJoint, y0: np.ndarray, transient_periods: int = 50
     window's end; ``lyapunov_periods`` None or 0 skips it. When every case is periodic (and
     ``floquet_for_periodic``), the exponent comes from the Floquet multipliers of the orbit
     instead (exact, a few periods); otherwise every case gets the running (Benettin) estimate
-    over ``lyapunov_periods``.
+    over ``lyapunov_periods``. On an ``engine`` without tangent dynamics (an FMU) the exponent is
+    what the engine gives (``PeriodEngine.exponent``: Floquet by finite differences, or none).
     """
     if window_periods < 2 * max_period + 1:
         raise ValueError(f"window_periods must be >= 2 max_period + 1 = {2 * max_period + 1}")
-    with np.errstate(over="ignore", invalid="ignore"):
-        transient = integrate_periods(joint, y0, transient_periods, steps_per_period, sample_every=sample_every)
-        window = integrate_periods(joint, transient.y[-1], window_periods, steps_per_period, tau0=transient.tau[-1])
+    with np.errstate(over="ignore", invalid="ignore"), engine.lanes(joint, y0, steps_per_period) as run:
+        transient = run.advance(transient_periods, sample_every)
+        window = run.advance(window_periods, tau0=transient.tau[-1])
     lanes = window.y.reshape(window.y.shape[:2] + (-1,))
     strobe = lanes[::steps_per_period]
     history = np.concatenate([transient.y[:: steps_per_period // sample_every], window.y[steps_per_period::
@@ -95,17 +99,9 @@ def run_forced(joint: PendulumJoint, y0: np.ndarray, transient_periods: int = 50
         res = stroboscopic_period(strobe[:, :, j], scale, max_period, rtol)
         periods.append(res)
         settled.append(None if res.period is None else _first_repeat(history[:, :, j], res.period, rtol * res.scale))
-    lyap, method = None, "none"
-    found = [r.period for r in periods]
-    if lyapunov_periods and all(found) and floquet_for_periodic:
-        # every case is periodic: its exponent follows exactly from the monodromy over its period
-        end = window.y[-1]
-        lyap, method = floquet_exponent(joint, end, np.array(found).reshape(end.shape[1:]), steps_per_period), "floquet"
-    elif lyapunov_periods:
-        with np.errstate(over="ignore", invalid="ignore"):
-            lyap = largest_lyapunov(joint, window.y[-1], transient_periods=0, periods=lyapunov_periods,
-                                    steps_per_period=steps_per_period)
-        method = "benettin"
+    scales = np.array([r.scale for r in periods]).reshape(window.y.shape[2:])
+    lyap, method = engine.exponent(joint, window.y[-1], [r.period for r in periods], scales, steps_per_period,
+                                   lyapunov_periods, floquet_for_periodic)
     return ForcedRun(transient, window, periods, settled, lyap, steps_per_period, method)
 
 

@@ -111,6 +111,18 @@ def checksum(path: Path) -> str:
     return _CHECKSUMS[key]
 
 
+def fmu_identity(path: Path) -> dict[str, str]:
+    """What names an FMU a result came from: its file name, SHA-256, FMI version, model identifier and
+    GUID (instantiation token), and the tool that generated it, read from its model description."""
+    from fmpy import read_model_description
+
+    md = read_model_description(str(path))
+    unit = md.coSimulation or md.modelExchange
+    return {"file": Path(path).name, "sha256": checksum(Path(path)), "fmi_version": md.fmiVersion,
+            "model_identifier": unit.modelIdentifier if unit is not None else "", "guid": md.guid or "",
+            "generation_tool": md.generationTool or ""}
+
+
 @dataclass
 class LoadedFmu:
     """An extracted FMU with its model description and value references."""
@@ -433,6 +445,10 @@ class FmuBackend:
     def checksum(self) -> str:
         """SHA-256 of the FMU file, for provenance and resume keys."""
         return checksum(self.path)
+
+    def identity(self) -> dict[str, str]:
+        """Which FMU this backend runs, for provenance.json (``fmu_identity``)."""
+        return fmu_identity(self.path)
 
     def simulate(self, system: System, initial: np.ndarray, grid: TimeGrid,
                  options: SolverOptions) -> Trajectory:

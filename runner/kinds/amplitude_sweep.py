@@ -17,7 +17,6 @@ point (theta, omega).
 from __future__ import annotations
 
 from dataclasses import replace
-from functools import partial
 from typing import Literal
 
 import numpy as np
@@ -29,7 +28,7 @@ from ..analysis.forced.sweep import amplitude_sweep
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, StateSpec, Strict, StudyBase
-from ..analysis.forced import fmu_periods
+from ..analysis.forced.period_lanes import engine_for
 from . import TIME_DOMAIN, CaseResult, Kind, Scalars, register_kind
 from ._build import initial_state, pendulum
 
@@ -86,14 +85,9 @@ class AmplitudeSweep(Kind):
         joint = replace(base, forcing=Harmonic(0.0, case.frequency, case.phase))
         amps = np.linspace(case.amplitudes.start, case.amplitudes.stop, case.amplitudes.num)
         spec = case.integration
-        sweep = amplitude_sweep
-        if fmu_periods.is_fmu(backend):
-            from ..analysis.forced.fmu_sweeps import fmu_amplitude_sweep
-
-            sweep = partial(fmu_amplitude_sweep, fmu=fmu_periods.fmu_of(backend))
-        points, periods = sweep(joint, amps, initial_state(case.initial), spec.steps_per_period,
-                                spec.initial_settle_periods, spec.settle_periods, spec.record_periods,
-                                spec.max_period, spec.period_rtol)
+        points, periods = amplitude_sweep(joint, amps, initial_state(case.initial), spec.steps_per_period,
+                                          spec.initial_settle_periods, spec.settle_periods, spec.record_periods,
+                                          spec.max_period, spec.period_rtol, engine_for(backend))
         n, m = points.shape[:2]
         cols: dict[str, list] = {"direction": [], "forcing_amplitude": [], "period": [], "theta": [], "omega": []}
         for d, name in enumerate(("up", "down")):

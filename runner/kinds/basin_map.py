@@ -17,7 +17,7 @@ from ..analysis.basins import DIVERGED, NOT_PERIODIC, basin_map
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import HarmonicSpec, JointSpec, Strict, StudyBase
-from ..analysis.forced import fmu_periods
+from ..analysis.forced.period_lanes import engine_for
 from . import TIME_DOMAIN, CaseResult, Kind, Scalars, register_kind
 from ._build import pendulum
 
@@ -66,16 +66,9 @@ class BasinMapKind(Kind):
         spec = case.integration
         joint = pendulum(case.model, case.forcing)
         with np.errstate(over="ignore", invalid="ignore"):
-            if fmu_periods.is_fmu(backend):
-                from ..analysis.forced.fmu_sweeps import fmu_basin_map
-
-                res = fmu_basin_map(joint, case.grid.theta.values(), case.grid.omega.values(), spec.transient_periods,
-                                    spec.window_periods, spec.steps_per_period, spec.max_period, spec.period_rtol,
-                                    spec.match_rtol, case.escape, fmu=fmu_periods.fmu_of(backend))
-            else:
-                res = basin_map(joint, case.grid.theta.values(), case.grid.omega.values(), spec.transient_periods,
-                                spec.window_periods, spec.steps_per_period, spec.max_period, spec.period_rtol,
-                                spec.match_rtol, case.escape)
+            res = basin_map(joint, case.grid.theta.values(), case.grid.omega.values(), spec.transient_periods,
+                            spec.window_periods, spec.steps_per_period, spec.max_period, spec.period_rtol,
+                            spec.match_rtol, case.escape, engine_for(backend))
         th, om = np.meshgrid(res.theta0, res.omega0)
         table = {"theta0": th.ravel(), "omega0": om.ravel(), "label": res.labels.ravel()}
         total = res.labels.size

@@ -26,6 +26,7 @@ from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory
 from ..backends.base import Trajectory, trajectory_from_states
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
 from ..analysis.forced import fmu_periods
+from ..analysis.forced.period_lanes import RK4, PeriodEngine, engine_for
 from . import TIME_DOMAIN, BatchedKind, CaseResult, Scalars, check_backend, register_kind
 from ._build import initial_state, pendulum
 
@@ -136,12 +137,13 @@ def initial_states(cases: list) -> np.ndarray:
     return np.stack(states, axis=1) if len(states) > 1 else states[0]
 
 
-def run_forced_cases(cases: list, joints: list[PendulumJoint], spec: ForcedIntegrationSpec) -> ForcedRun:
+def run_forced_cases(cases: list, joints: list[PendulumJoint], spec: ForcedIntegrationSpec,
+                     engine: PeriodEngine = RK4) -> ForcedRun:
     """One ForcedRun over several cases with the same integration settings (stacked when possible)."""
     joint = stack(joints) if len(joints) > 1 else joints[0]
     return run_forced(joint, initial_states(cases), spec.transient_periods, spec.window_periods,
                       spec.steps_per_period, spec.max_period, spec.period_rtol, spec.lyapunov_periods,
-                      spec.steps_per_period // spec.samples_per_period)
+                      spec.steps_per_period // spec.samples_per_period, engine=engine)
 
 
 @register_kind
@@ -158,15 +160,7 @@ class ForcedResponse(BatchedKind):
         if len(cases) > 1 and (len(specs) != 1 or not can_stack(joints)):
             return self.run_each(cases, backend)
         spec = cases[0].integration
-        if fmu_periods.is_fmu(backend):
-            from ..analysis.forced.fmu_sweeps import fmu_run_forced
-
-            run = fmu_run_forced(stack(joints) if len(joints) > 1 else joints[0], initial_states(cases),
-                                 spec.transient_periods, spec.window_periods, spec.steps_per_period, spec.max_period,
-                                 spec.period_rtol, spec.steps_per_period // spec.samples_per_period,
-                                 fmu_periods.fmu_of(backend), floquet=spec.lyapunov_periods > 0)
-        else:
-            run = run_forced_cases(cases, joints, spec)
+        run = run_forced_cases(cases, joints, spec, engine_for(backend))
         out: list[CaseResult | Exception] = []
         for lane, (case, joint) in enumerate(zip(cases, joints)):
             try:

@@ -40,6 +40,7 @@ from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, StateSpec, Strict, StudyBase
 from ..analysis.forced import fmu_periods
+from ..analysis.forced.period_lanes import engine_for
 from . import TIME_DOMAIN, BatchedKind, CaseResult, Scalars, check_backend, register_kind
 from ._build import pendulum
 from .forced_response import initial_states
@@ -344,19 +345,11 @@ class FrequencySweepKind(BatchedKind):
         if len(cases) > 1 and (len(same) != 1 or not can_stack(joints)):
             return self.run_each(cases, backend)
         spec, grid = cases[0].integration, cases[0].frequencies.values()
-        if fmu_periods.is_fmu(backend):
-            from ..analysis.forced.fmu_sweeps import fmu_frequency_sweep
-
-            sweep = fmu_frequency_sweep(stack(joints) if len(joints) > 1 else joints[0], grid, spec.settle_periods,
-                                        spec.measure_periods, spec.steps_per_period, y0=initial_states(cases),
-                                        initial_settle_periods=spec.initial_settle_periods,
-                                        settle_tol=spec.settle_tol, check_every=spec.check_every,
-                                        predictor=spec.predictor, fmu=fmu_periods.fmu_of(backend))
-        else:
-            sweep = frequency_sweep(stack(joints) if len(joints) > 1 else joints[0], grid, spec.settle_periods,
-                                    spec.measure_periods, spec.steps_per_period, y0=initial_states(cases),
-                                    initial_settle_periods=spec.initial_settle_periods, settle_tol=spec.settle_tol,
-                                    check_every=spec.check_every, shoot=spec.shoot, predictor=spec.predictor)
+        sweep = frequency_sweep(stack(joints) if len(joints) > 1 else joints[0], grid, spec.settle_periods,
+                                spec.measure_periods, spec.steps_per_period, y0=initial_states(cases),
+                                initial_settle_periods=spec.initial_settle_periods, settle_tol=spec.settle_tol,
+                                check_every=spec.check_every, shoot=spec.shoot, predictor=spec.predictor,
+                                engine=engine_for(backend))
         out: list[CaseResult | Exception] = []
         for lane, (case, joint) in enumerate(zip(cases, joints)):
             try:

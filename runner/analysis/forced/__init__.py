@@ -7,6 +7,10 @@
 - ``shooting``: Newton shooting on the stroboscopic map (the period-1 orbit next to a state)
 - ``settling``: integrate until the transient is over (fixed, adaptive, shooting, until repeating)
 - ``sweep``: quasi-static up/down sweeps of the forcing frequency or amplitude, the state carried
+- ``period_lanes``: the lane-set interface the sweeps, forced runs and basin maps run on (native RK4 or an FMU)
+- ``period_map``: Floquet multipliers from any engine's period map by central differences
+- ``fmu_periods``: the FMU's engine (lanes of one FMU instance)
+- ``jumps``: a sweep's jump bracketed past its grid by bisection in w
 
 Harmonic balance and its arclength continuation are in runner.analysis.hbm / mhbm; Lyapunov
 exponents in runner.analysis.lyapunov.

@@ -26,7 +26,10 @@ from fmu_src.model import PendulumJoint
 
 from ...backends.base import check_deadline
 from ...backends.fmu import FmuCallError, FmuInstance, resolve_fmu, shared_instance, system_values
+from ..lyapunov import LyapunovEstimate
+from .period_map import fd_floquet_exponent
 from .phase_integration import TWO_PI, PhaseTrajectory, batch_shape, broadcast_state, forcing_frequency, select_case
+from .poincare import scaled_strobe, settle_residual
 
 FMU_BACKENDS = {"fmu": "c", "fmu_py": "py"}
 # the internal step a hair above T / steps_per_period: the FMU takes ceil(span / internal_step - 1e-12) steps,
@@ -35,6 +38,7 @@ STEP_MARGIN = 1e-9
 LYAPUNOV_NOTE = ("an FMU gives no tangent dynamics (no directional derivatives in the FMI 2 co-simulation "
                  "interface): no running Lyapunov exponent, only the Floquet one of periodic cases")
 FLOQUET_NOTE = "exponent from Floquet multipliers of the FMU's period map by central differences (no tangent dynamics)"
+FD_FLOQUET = "floquet (finite differences)"  # the lyapunov_method of such an exponent
 SHOOT_NOTE = "Newton shooting needs the tangent dynamics, which an FMU does not give: settled by integration only"
 
 
@@ -59,7 +63,7 @@ class _Lane:
     joint: PendulumJoint
     omega: float
     snapshot: object = None  # the lane's FMU state between calls (None: the instance holds it, or not started)
-    time: float = 0.0
+    time: float = 0.0  # the lane's FMU time: it goes on over every advance, as the forcing's phase does
     y: np.ndarray = field(default_factory=lambda: np.zeros(2))
     alive: bool = True
 
@@ -67,18 +71,18 @@ class _Lane:
 class FmuLanes:
     """The cases of a (batched) forced joint as lanes of one FMU instance, advanced whole periods at a time.
 
-    ``advance`` has the output of ``integrate_periods``: a PhaseTrajectory with y of shape
-    (n_out, 2, *batch). A lane whose state becomes non-finite or whose |theta| passes
-    ``escape`` stops there and reads NaN from then on (as a native lane that escapes).
+    A ``period_lanes.PeriodLanes``: ``advance`` has the output of ``integrate_periods``, a
+    PhaseTrajectory with y of shape (n_out, 2, *batch). A lane whose state becomes non-finite or
+    whose |theta| passes ``escape`` stops there and reads NaN from then on (as a native lane that
+    escapes). Settling is by integration alone: an FMU gives no tangent dynamics to shoot with.
     """
 
     def __init__(self, joint: PendulumJoint, y0: np.ndarray, steps_per_period: int, fmu: str = "c",
-                 tau0: float = 0.0, escape: float = np.inf):
-        self.shape = batch_shape(joint)
+                 escape: float = np.inf):
+        self.shape = np.broadcast_shapes(batch_shape(joint), np.shape(y0)[1:])  # as integrate_periods broadcasts
         self.omega = forcing_frequency(joint)
         self.steps_per_period = int(steps_per_period)
         self.escape = escape
-        self.tau = float(tau0)
         state = broadcast_state(y0, self.shape).reshape(2, -1)
         n = state.shape[1]
         w_all = np.broadcast_to(self.omega, self.shape).reshape(-1) if self.shape else np.array([float(self.omega)])
@@ -86,16 +90,20 @@ class FmuLanes:
         self.instance: FmuInstance = shared_instance(resolve_fmu(fmu), "periods")
         self._current: int | None = None
         self._started = False
-        for j, lane in enumerate(self.lanes):
+        for j in range(n):
             self._start(j, state[:, j])
 
     def _start(self, j: int, y0: np.ndarray) -> None:
+        """(Re-)initialise lane j at (theta, theta') = y0 at its current time."""
         lane = self.lanes[j]
         self._park()
         if self._started:
             self.instance.reset()
         self._started = True
-        lane.time, lane.y = self.tau / lane.omega, np.array(y0, dtype=float)
+        if lane.snapshot is not None:  # the lane's old state is of no more use
+            self.instance.free_state(lane.snapshot)
+            lane.snapshot = None
+        lane.y, lane.alive = np.array(y0, dtype=float), True
         if not np.all(np.isfinite(lane.y)) or abs(lane.y[0]) > self.escape:
             lane.alive, lane.y = False, np.full(2, np.nan)
             return
@@ -122,9 +130,17 @@ class FmuLanes:
         """The current state of every lane, shape (2, *batch)."""
         return np.stack([lane.y for lane in self.lanes], axis=1).reshape((2,) + self.shape)
 
-    def advance(self, n_periods: int, sample_every: int = 1, active: np.ndarray | None = None) -> PhaseTrajectory:
+    def set_state(self, y: np.ndarray) -> None:
+        """Re-initialise the lanes whose state ``y`` (2, *batch) changes, at their current time."""
+        flat = broadcast_state(y, self.shape).reshape(2, -1)
+        for j, lane in enumerate(self.lanes):
+            if not np.array_equal(flat[:, j], lane.y, equal_nan=True):
+                self._start(j, flat[:, j])
+
+    def advance(self, n_periods: int, sample_every: int = 1, tau0: float = 0.0,
+                active: np.ndarray | None = None) -> PhaseTrajectory:
         """``n_periods`` whole forcing periods of every lane (or of the ``active`` ones; the others stay
-        put and repeat their state), sampled every ``sample_every`` RK4 steps."""
+        put and repeat their state), sampled every ``sample_every`` RK4 steps, the samples' phase from tau0."""
         spp = self.steps_per_period
         if spp % sample_every:
             raise ValueError("sample_every must divide steps_per_period")
@@ -156,11 +172,31 @@ class FmuLanes:
                 if k % per_period == 0:
                     check_deadline(t0 + k * span)
             else:
-                lane.time, lane.y = t0 + (n_out - 1) * span, out[-1, :, j].copy()
-        tau = self.tau + TWO_PI / per_period * np.arange(n_out)
-        if active is None or np.all(act):
-            self.tau = float(tau[-1])
+                lane.y = out[-1, :, j].copy()
+            lane.time = t0 + (n_out - 1) * span
+        tau = tau0 + TWO_PI / per_period * np.arange(n_out)
         return PhaseTrajectory(tau=tau, omega=self.omega, y=out.reshape((n_out, 2) + self.shape))
+
+    def settle(self, omega: np.ndarray, cap: int, settle_tol: float | None, check_every: int, scale: np.ndarray,
+               shoot: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """``settling.settle`` by integration alone (``shoot`` needs the tangent dynamics: not here): fixed ``cap``
+        periods, or chunks until settle_residual <= settle_tol, where a lane that meets it is not advanced
+        further while the others go on. Returns (periods, residual) per lane."""
+        chunk = cap if settle_tol is None else max(3, int(check_every))
+        shape = self.shape
+        done, resid = np.zeros(shape, dtype=int), np.full(shape, np.inf)
+        while done.max() < cap:
+            active = ~(resid <= settle_tol) if settle_tol is not None else np.ones(shape, bool)
+            if not np.any(active):
+                break
+            k = min(chunk, cap - int(done.max()))
+            run = self.advance(k, self.steps_per_period, active=active)
+            done = done + k * active
+            size = np.where(np.isfinite(scale), scale, np.linalg.norm(scaled_strobe(run.y[-1:], omega)[0], axis=0))
+            size = np.maximum(size, 1e-300)
+            if run.y.shape[0] >= 3:
+                resid = np.where(active, settle_residual(run.y, omega, size), resid)
+        return done, resid
 
     def close(self) -> None:
         """Free the lanes' snapshots (the instance itself stays with the worker)."""
@@ -177,8 +213,30 @@ class FmuLanes:
         self.close()
 
 
+@dataclass(frozen=True)
+class FmuEngine:
+    """A ``period_lanes.PeriodEngine`` on a joint FMU: "c" (CompliantJoint.fmu), "py" or a path to an .fmu."""
+
+    fmu: str = "c"
+    tangent: bool = False  # FMI 2 co-simulation gives no directional derivatives
+
+    def lanes(self, joint: PendulumJoint, y0: np.ndarray, steps_per_period: int,
+              escape: float = np.inf) -> FmuLanes:
+        return FmuLanes(joint, y0, steps_per_period, self.fmu, escape)
+
+    def exponent(self, joint: PendulumJoint, y_end: np.ndarray, periods: list[int | None], scales: np.ndarray,
+                 steps_per_period: int, lyapunov_periods: int | None,
+                 floquet_for_periodic: bool) -> tuple[LyapunovEstimate | None, str]:
+        """Floquet multipliers of the FMU's period map by central differences when every case is periodic;
+        otherwise none (the running Benettin estimate needs the tangent dynamics)."""
+        if not (lyapunov_periods and floquet_for_periodic and all(periods)):
+            return None, "none"
+        found = np.array(periods).reshape(scales.shape)
+        return fd_floquet_exponent(self, joint, y_end, found, scales, steps_per_period), FD_FLOQUET
+
+
 def fmu_integrate_periods(joint: PendulumJoint, y0: np.ndarray, n_periods: int, steps_per_period: int = 128,
                           sample_every: int = 1, fmu: str = "c", tau0: float = 0.0) -> PhaseTrajectory:
     """``integrate_periods`` (RK4) on the FMU: the same samples, the same shapes, equal to rounding."""
-    with FmuLanes(joint, y0, steps_per_period, fmu, tau0) as lanes:
-        return lanes.advance(n_periods, sample_every)
+    with FmuLanes(joint, y0, steps_per_period, fmu) as lanes:
+        return lanes.advance(n_periods, sample_every, tau0)

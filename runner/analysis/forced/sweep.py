@@ -4,6 +4,8 @@ Both directions advance as one batch: at step i the up lane is at value[i] and t
 value[n - 1 - i] (``paired_forcing``). ``frequency_sweep`` measures the steady state at each
 frequency (adaptive settling, shooting, a secant predictor along the branch);
 ``amplitude_sweep`` keeps stroboscopic points at each forcing amplitude (bifurcation diagrams).
+Both run on any ``period_lanes.PeriodEngine``: the native batched RK4 (the default) or a joint
+FMU, whose lanes are initialised from the carried state at each new forcing value.
 """
 
 from __future__ import annotations
@@ -15,9 +17,9 @@ import numpy as np
 from fmu_src.model import PendulumJoint
 
 from .measures import measure_trajectory
-from .phase_integration import Method, batch_shape, broadcast_state, integrate_periods
+from .period_lanes import RK4, PeriodEngine
+from .phase_integration import batch_shape, broadcast_state
 from .poincare import scaled_strobe, stroboscopic_period
-from .settling import settle
 
 
 def paired_forcing(joint: PendulumJoint, field: str, values: np.ndarray, i: int,
@@ -55,10 +57,10 @@ class FrequencySweep:
 
 
 def frequency_sweep(joint: PendulumJoint, omegas: np.ndarray, settle_periods: int = 60, measure_periods: int = 10,
-                    steps_per_period: int = 64, y0: np.ndarray | None = None, method: Method = "rk4",
-                    rtol: float = 1e-11, atol: float = 1e-11,
+                    steps_per_period: int = 64, y0: np.ndarray | None = None,
                     initial_settle_periods: int | None = None, settle_tol: float | None = None,
-                    check_every: int = 5, shoot: bool = False, predictor: bool = False) -> FrequencySweep:
+                    check_every: int = 5, shoot: bool = False, predictor: bool = False,
+                    engine: PeriodEngine = RK4) -> FrequencySweep:
     """Quasi-static sweep up and down through ``omegas``, the state carried from one frequency to the next.
 
     At each frequency: settle, then measure ``measure_periods``. Settling is either a fixed
@@ -67,8 +69,9 @@ def frequency_sweep(joint: PendulumJoint, omegas: np.ndarray, settle_periods: in
     amplitude) is below ``settle_tol``, at most ``settle_periods``; each lane stops at its own
     criterion (see ``settle``), so a case's sweep does not depend on its batch. Light
     damping makes the fixed rule either slow or unconverged near resonance; the adaptive
-    one spends the periods where the transient needs them; ``shoot`` (RK4, adaptive only)
-    finishes transients by Newton shooting where that is safe (see ``settle``). With
+    one spends the periods where the transient needs them; ``shoot`` (RK4, adaptive only, an
+    engine with tangent dynamics: not an FMU) finishes transients by Newton shooting where
+    that is safe (see ``settling.settle``). With
     ``predictor`` the carried stroboscopic state is first moved along the branch by the
     secant of the last two frequencies (where that step is below ``PREDICTOR_REACH`` of the
     amplitude, i.e. not across a jump): a frequency step then perturbs the orbit by O(dw^2)
@@ -76,9 +79,10 @@ def frequency_sweep(joint: PendulumJoint, omegas: np.ndarray, settle_periods: in
     can knock the state off a branch whose basin narrows towards its fold, before the fold.
     ``initial_settle_periods``
     (default ``settle_periods``) bounds the first frequency, where the start from y0 (rest)
-    has the longest transient. With RK4 the up and down sweeps (and every case of a batched
-    joint) form one batch of shape (2, *batch). Results are on ascending omega for both
-    directions; a lane that escapes (non-finite state) stays NaN.
+    has the longest transient. The up and down sweeps (and every case of a batched joint)
+    form one lane set of shape (2, *batch) of ``engine`` per frequency, started from the
+    carried state. Results are on ascending omega for both directions; a lane that escapes
+    (non-finite state) stays NaN.
     """
     omegas = np.sort(np.asarray(omegas, dtype=float))
     shape = batch_shape(joint)
@@ -99,11 +103,9 @@ def frequency_sweep(joint: PendulumJoint, omegas: np.ndarray, settle_periods: in
         carried = state
         if predictor and previous is not None:
             state = predict_state(previous, state, pair, scale)
-        with np.errstate(over="ignore", invalid="ignore"):
-            state, used[i], resid[i] = settle(case, state, pair, cap, steps_per_period, method, rtol, atol,
-                                               settle_tol, check_every, scale, shoot)
-            traj = integrate_periods(case, state, measure_periods, steps_per_period, method=method,
-                                     rtol=rtol, atol=atol)
+        with np.errstate(over="ignore", invalid="ignore"), engine.lanes(case, state, steps_per_period) as lanes:
+            used[i], resid[i] = lanes.settle(pair, cap, settle_tol, check_every, scale, shoot)
+            traj = lanes.advance(measure_periods)
             m = measure_trajectory(traj, steps_per_period, phase0)
             strobe = scaled_strobe(m.strobe, pair)
             size = np.where(m.amplitude > 0, m.amplitude, 1.0)
@@ -134,7 +136,7 @@ def predict_state(previous: np.ndarray, state: np.ndarray, omega: np.ndarray, sc
 
 def amplitude_sweep(joint: PendulumJoint, amplitudes: np.ndarray, y0: np.ndarray, steps_per_period: int,
                     initial_settle_periods: int, settle_periods: int, record_periods: int, max_period: int,
-                    period_rtol: float) -> tuple[np.ndarray, np.ndarray]:
+                    period_rtol: float, engine: PeriodEngine = RK4) -> tuple[np.ndarray, np.ndarray]:
     """Stroboscopic points (n_amp, record + 1, 2, 2 directions) on ascending amplitudes, and periods (n_amp, 2).
 
     At each amplitude: settle a fixed number of periods (``initial_settle_periods`` at the
@@ -151,9 +153,9 @@ def amplitude_sweep(joint: PendulumJoint, amplitudes: np.ndarray, y0: np.ndarray
     for i in range(n):
         case, _ = paired_forcing(joint, "amplitude", amplitudes, i)
         cap = initial_settle_periods if i == 0 else settle_periods
-        with np.errstate(over="ignore", invalid="ignore"):
-            state, _, _ = settle(case, state, omega, cap, spp, "rk4", 1e-12, 1e-12, None, cap, no_scale)
-            rec = integrate_periods(case, state, record_periods, spp)
+        with np.errstate(over="ignore", invalid="ignore"), engine.lanes(case, state, spp) as lanes:
+            lanes.settle(omega, cap, None, cap, no_scale)
+            rec = lanes.advance(record_periods)
         points[i] = rec.y[::spp]
         extent[i] = np.max(np.ptp(rec.y, axis=0), axis=0)  # attractor size: the tolerance's scale
         state = rec.y[-1]
