@@ -81,7 +81,7 @@ def test_finite_difference_floquet_equals_the_variational_monodromy_on_native_la
     periods = np.array([p.period for p in run.periods])
     scales = np.array([p.scale for p in run.periods])
     fd = fd_floquet_exponent(RK4, FIG4_11_12, run.window.y[-1], periods, scales, 128)
-    np.testing.assert_allclose(fd.exponent, run.lyapunov.exponent, rtol=1e-6)
+    np.testing.assert_allclose(fd.exponent, run.lyapunov.exponent, rtol=1e-8)  # measured 9e-10
 
 
 def test_forced_periods_equal_native_on_period1_and_period3_cases(fmus):

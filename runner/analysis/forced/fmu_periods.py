@@ -13,7 +13,9 @@ of a batch are lanes: each lane is initialised once (its parameters are fixed af
 initialisation) and its whole FMU state is kept as a snapshot (fmi2GetFMUstate) between
 calls, so a settle loop of short chunks, or the up and down lanes of a sweep, continue
 exactly where they stopped without re-initialising. A new forcing frequency or amplitude
-is a new lane set, initialised from the carried (theta, theta').
+is a new lane set, initialised from the carried (theta, theta'). ``FmuEngine`` makes such lane
+sets for the loops of ``period_lanes`` (sweeps, forced run, basin map), so the FMU runs the
+native loops themselves.
 """
 
 from __future__ import annotations
@@ -237,6 +239,7 @@ class FmuEngine:
 
 def fmu_integrate_periods(joint: PendulumJoint, y0: np.ndarray, n_periods: int, steps_per_period: int = 128,
                           sample_every: int = 1, fmu: str = "c", tau0: float = 0.0) -> PhaseTrajectory:
-    """``integrate_periods`` (RK4) on the FMU: the same samples, the same shapes, equal to rounding."""
+    """``integrate_periods`` (RK4) on the FMU: the same samples, the same shapes, equal to rounding (``tau0`` a
+    multiple of 2 pi: the FMU starts at phase 0, the samples' phase counts from tau0)."""
     with FmuLanes(joint, y0, steps_per_period, fmu) as lanes:
         return lanes.advance(n_periods, sample_every, tau0)
