@@ -148,6 +148,18 @@ def test_amplitude_sweep_and_basins_through_the_c_fmu_match_native(fmus):
     assert [a.period for a in fmu.attractors] == [a.period for a in nat.attractors]
 
 
+def test_basins_with_escaping_initial_conditions_label_the_same_on_the_fmu(fmus):
+    """A softening joint (tau = theta - theta^3): starts past the barrier escape. The FMU stops such a lane at
+    ``escape``, the native batch runs it on; both must call it diverged and label the rest alike."""
+    joint = PendulumJoint(1.0, 0.1, PolynomialTorque(1.0, -1.0), Gravity("off"), Harmonic(0.1, 1.2, 0.0))
+    grid = (np.linspace(-2, 2, 5), np.linspace(-1, 1, 3), 60, 17, 32, 4, 1e-5, 1e-3, 1e3)
+    with np.errstate(over="ignore", invalid="ignore"):
+        nat = basin_map(joint, *grid)
+        fmu = basin_map(joint, *grid, engine=FmuEngine(fmus["c"]))
+    assert 0 < np.sum(nat.labels == -2) < nat.labels.size and np.sum(nat.labels >= 0) > 0  # both kinds present
+    np.testing.assert_array_equal(fmu.labels, nat.labels)
+
+
 FORCED_STUDY = """\
 name: {name}
 kind: forced_response
