@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     from ..store import StoredStudy
 
 PlotFunction = Callable[["StoredStudy"], list[Path]]
-FAMILIES = ("time_series", "forced", "harmonic_balance", "actuators", "comparison")
+FAMILIES = ("time_series", "forced", "harmonic_balance", "actuators", "comparison", "regime_map")
 PLOTS: dict[str, PlotFunction] = {}
 
 

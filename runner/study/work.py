@@ -52,6 +52,17 @@ def _basin_map(c) -> Work:
                 "grid.theta.num, grid.omega.num, integration.transient_periods, window_periods or steps_per_period")
 
 
+def _regime_map(c) -> Work:
+    # every grid point from every initial state, plus the named points, is a lane; per lane the transient and
+    # window, then the longer of Benettin's run (state + tangent) and the Floquet monodromy (state + 2 tangents)
+    i = c.integration
+    lanes = c.grid.x.num * c.grid.y.num * len(c.initial.theta) + (len(c.points.name) if c.points else 0)
+    periods = i.transient_periods + i.window_periods + max(2 * i.lyapunov_periods, 3 * i.max_period)
+    return Work(lanes * periods * i.steps_per_period, ("grid",),
+                "grid.x.num, grid.y.num, the initial states, integration.transient_periods, window_periods, "
+                "lyapunov_periods or steps_per_period")
+
+
 def _frequency_sweep(c) -> Work:
     i = c.integration
     periods = i.initial_settle_periods + c.frequencies.num * (i.settle_periods + i.measure_periods)
@@ -108,6 +119,7 @@ def _simulation(c) -> Work | None:
 
 ESTIMATES: dict[str, Callable[[Any], Work | None]] = {
     "forced_response": _forced_response, "amplitude_sweep": _amplitude_sweep, "basin_map": _basin_map,
+    "regime_map": _regime_map,
     "frequency_sweep": _frequency_sweep, "hbm_vs_time": _hbm_vs_time, "backbone": _backbone,
     "actuator_power": _actuator_power, "torque_fit": _torque_fit, "sea_dynamics": _sea_dynamics,
     "damping_identification": _damping_identification,
