@@ -228,7 +228,8 @@ def _validated(base: dict[str, Any], values: dict[str, Any], what: str) -> LaneS
     except ValidationError as exc:
         err = exc.errors(include_url=False)[0]
         where = ".".join(str(p) for p in err["loc"] if not str(p).startswith("function-"))
-        raise ValueError(f"{what}: {where + ': ' if where else ''}{err['msg']}") from None
+        message = str(err["msg"]).removeprefix("Value error, ")
+        raise ValueError(f"{what}: {where + ': ' if where else ''}{message}") from None
 
 
 def _raw_values(axis: AxisSpec, which: str) -> list[Any]:
@@ -245,7 +246,7 @@ def _axis_si(axis: AxisSpec, raw: list[Any], other: AxisSpec, other_raw: list[An
     for k, value in enumerate(raw):
         for end in (other_raw[0], other_raw[-1]):
             lane = _validated(base, {axis.parameter: value, other.parameter: end},
-                              f"grid.{which} = {value!r} ({axis.parameter})")
+                              f"grid point {axis.parameter} = {value!r}, {other.parameter} = {end!r}")
         out[k] = _leaf(lane.model_dump(), axis.parameter)
     return out
 
