@@ -18,7 +18,11 @@ whatever the grid; their results are manifest scalars (``<name>_response`` ...),
 claims file can judge, and the figure marks them.
 
 Case file: one row per grid point and initial state; manifest: shares of each regime and
-the named points' results.
+the named points' results. ``integration`` is forced_response's block, so that "the same
+settings" is literally the same; its ``samples_per_period`` is unused (no time series here).
+The amplitude is half the peak-to-peak of theta over the window's RK4 steps (the kernel's
+bounds), not refined between steps as forced_response's is: lower by at most the sampling
+error of a peak, ~(2 pi / steps_per_period)^2 / 8 of it.
 """
 
 from __future__ import annotations
@@ -340,7 +344,7 @@ def classify_lanes(joint_of, y0: np.ndarray, spec: ForcedIntegrationSpec, thread
                 found[j] = per.period
                 res["period"][lane] = per.period
                 res["settled_at"][lane] = _first_repeat(history, per.period, spec.period_rtol * per.scale)
-        res["amplitude"][lanes] = 0.5 * (np.atleast_2d(s.high.reshape(2, -1))[0] - s.low.reshape(2, -1)[0])
+        res["amplitude"][lanes] = 0.5 * (s.high.reshape(2, -1)[0] - s.low.reshape(2, -1)[0])
         strobe[:, lanes] = points[-1]
         if spec.lyapunov_periods:
             _exponents(joint_of, lanes, points[-1], found, escaped[lanes], spec, threads, res, converged, method)
@@ -402,18 +406,17 @@ class Lanes:
     n_grid: int
 
 
-def map_lanes(case: RegimeMapStudy) -> tuple[Lanes, np.ndarray, np.ndarray]:
+def map_lanes(case: RegimeMapStudy) -> Lanes:
     xs, ys = case.axes()
     states = case.initial.states()
     k = states.shape[1]
     gx, gy = np.meshgrid(xs, ys)  # (ny, nx): rows along y
     x, y = np.tile(gx.ravel(), k), np.tile(gy.ravel(), k)
     initial = np.repeat(np.arange(k), gx.size)
-    if case.points is not None:
-        px, py = point_values(case.grid, case.lane_base(), case.points)
-        x, y = np.concatenate([x, px]), np.concatenate([y, py])
+    if case.points is not None:  # their x, y are in SI since validation (_points_values)
+        x, y = np.concatenate([x, np.asarray(case.points.x, float)]), np.concatenate([y, np.asarray(case.points.y, float)])
         initial = np.concatenate([initial, case.points.initial_index()]).astype(int)
-    return Lanes(x, y, states[:, initial], initial, k * gx.size), xs, ys
+    return Lanes(x, y, states[:, initial], initial, k * gx.size)
 
 
 @register_kind
@@ -424,7 +427,7 @@ class RegimeMapKind(Kind):
 
     def run_case(self, case: RegimeMapStudy, backend: str | None = None) -> CaseResult:
         check_backend(self, backend)
-        lanes, xs, ys = map_lanes(case)
+        lanes = map_lanes(case)
         base = LaneSpec.model_validate(case.lane_base())
         paths = (case.grid.x.parameter, case.grid.y.parameter)
         result = classify_lanes(lambda idx: lane_joint(base, paths, (lanes.x[idx], lanes.y[idx])), lanes.y0,
