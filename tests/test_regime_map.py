@@ -214,3 +214,14 @@ def test_units_on_an_axis_are_converted_to_si():
     text = MAP.replace("start: 2.0, stop: 2.6", "start: 2.0 rad/s, stop: 156 rad/min")
     xs, ys = load_study_text(text).cases[0].axes()
     assert ys == pytest.approx([2.0, 2.6])
+
+
+def test_a_failed_point_claim_is_explained_from_that_points_own_numbers():
+    from runner.reference.qualitative import found_in_data
+
+    row = {"max_period": 16, "transient_periods": 300, "fig4_12_response": "period-3", "fig4_12_period": 3.0,
+           "fig4_12_settled_at_period": 277.0, "fig4_12_lyapunov_exponent": -0.01475,
+           "fig4_12_lyapunov_converged": True, "fig4_8_period": 1.0}
+    reason = found_in_data("chaos", "period-3", row, "fig4_12_response")
+    assert "repeat with period 3 after 277 forcing periods" in reason
+    assert "-0.0147 1/s (converged)" in reason and "no period up to" not in reason

@@ -39,9 +39,12 @@ def found_in_data(expected: Any, found: str, row: Mapping[str, Any], column: str
     period the orbit settles to and after how many forcing periods, the largest Lyapunov
     exponent and whether its estimate converged, and, when the orbit settles only after a
     long transient, that a record ending before then shows the transient, which a phase
-    plane alone takes for chaos. Other rows: the column's value against the claimed one.
+    plane alone takes for chaos. A column ``<name>_response`` (a regime map's named point) is read
+    with its own ``<name>_period`` ... Other rows: the column's value against the claimed one.
     """
     parts = [f"the computation finds {column} = {found or 'no value'}, the source says {expected}"]
+    own = column[: -len("response")] if column.endswith("_response") else ""
+    row = {**row, **{k[len(own):]: v for k, v in row.items() if own and k.startswith(own)}} if own else row
     period = _number(row.get("period"))
     settled = _number(row.get("settled_at_period"))
     transient = _number(row.get("transient_periods"))
