@@ -225,3 +225,26 @@ def test_a_failed_point_claim_is_explained_from_that_points_own_numbers():
     reason = found_in_data("chaos", "period-3", row, "fig4_12_response")
     assert "repeat with period 3 after 277 forcing periods" in reason
     assert "-0.0147 1/s (converged)" in reason and "no period up to" not in reason
+
+
+def test_escaping_lanes_are_marked_and_a_model_parameter_axis_works():
+    """A softening joint (y < 0) escapes over its barrier under strong forcing; weakly forced it stays on
+    a period-1 orbit whose multipliers are a complex pair, so its exponent is -B/(2I) for each B of the axis."""
+    text = ("name: esc\nkind: regime_map\n"
+            "model: {inertia: 1.0, damping: 0.1, torque: {law: polynomial, a: 1.0, y: -1.0}}\n"
+            "forcing: {amplitude: 0.1, frequency: 1.2}\n"
+            "grid:\n  x: {parameter: forcing.amplitude, start: 0.05, stop: 2.0, num: 4}\n"
+            "  y: {parameter: model.damping, start: 0.1, stop: 0.3, num: 2}\n"
+            "integration: {steps_per_period: 64, transient_periods: 50, window_periods: 33, max_period: 8, "
+            "lyapunov_periods: 20}\n")
+    result = get_kind("regime_map").run_case(load_study_text(text).cases[0])
+    table = pd.DataFrame(result.trajectory.columns)
+    weak = table[table["forcing.amplitude"] == 0.05]
+    strong = table[table["forcing.amplitude"] == 2.0]
+    assert not weak["escaped"].any() and strong["escaped"].all()
+    assert list(weak["response"]) == ["period-1", "period-1"]
+    # to the RK4 error of the multipliers at 64 steps per period (measured 1.6e-6 relative)
+    np.testing.assert_allclose(weak["lyapunov_exponent"], -weak["model.damping"] / 2, rtol=1e-5)
+    assert strong["period"].isna().all() and strong["lyapunov_exponent"].isna().all()
+    assert set(strong["response"]) == {"not periodic"} and not strong["chaotic"].any()
+    assert result.scalars["share_escaped"] == pytest.approx(table["escaped"].mean())
