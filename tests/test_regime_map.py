@@ -246,5 +246,5 @@ def test_escaping_lanes_are_marked_and_a_model_parameter_axis_works():
     # to the RK4 error of the multipliers at 64 steps per period (measured 1.6e-6 relative)
     np.testing.assert_allclose(weak["lyapunov_exponent"], -weak["model.damping"] / 2, rtol=1e-5)
     assert strong["period"].isna().all() and strong["lyapunov_exponent"].isna().all()
-    assert set(strong["response"]) == {"not periodic"} and not strong["chaotic"].any()
+    assert set(strong["response"]) == {"escaped"} and not strong["chaotic"].any()
     assert result.scalars["share_escaped"] == pytest.approx(table["escaped"].mean())

@@ -386,10 +386,11 @@ def _spread(running: np.ndarray) -> np.ndarray:
 
 
 def response_labels(r: LaneResults) -> list[str]:
-    """forced_response's words: 'period-p', 'chaotic' (converged positive exponent), 'not periodic'."""
+    """forced_response's words: 'period-p', 'chaotic' (converged positive exponent), 'not periodic'; and
+    'escaped' for a lane whose state left every bound (not finite)."""
     out = []
-    for p, c in zip(r.period, r.chaotic):
-        out.append(f"period-{int(p)}" if np.isfinite(p) else ("chaotic" if c else "not periodic"))
+    for p, c, e in zip(r.period, r.chaotic, r.escaped):
+        out.append("escaped" if e else f"period-{int(p)}" if np.isfinite(p) else ("chaotic" if c else "not periodic"))
     return out
 
 

@@ -70,6 +70,7 @@ def plot_regime_map(stored: StoredStudy) -> list[Path]:
     from matplotlib.colors import ListedColormap
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
+    from matplotlib.ticker import ScalarFormatter
 
     plt = pyplot()
     title = title_of(stored)
@@ -97,7 +98,7 @@ def plot_regime_map(stored: StoredStudy) -> list[Path]:
                             shading="nearest", edgecolors="0.9", linewidth=0.2)
             mesh = ax_l.pcolormesh(xs, ys, part["lyapunov_exponent"].to_numpy(dtype=float).reshape(shape),
                                    cmap=cmap, norm=norm, shading="nearest")
-            cb = fig.colorbar(mesh, ax=ax_l)
+            cb = fig.colorbar(mesh, ax=ax_l, format=ScalarFormatter(useOffset=False))
             cb.set_label(axis_label("largest Lyapunov exponent", units.get("lyapunov_exponent", "1/s")))
             theta0, omega0 = float(part["theta0"].iloc[0]), float(part["omega0"].iloc[0])
             gx, gy = np.meshgrid(xs, ys)
@@ -114,7 +115,8 @@ def plot_regime_map(stored: StoredStudy) -> list[Path]:
                 ax.set_xlim(xs[0] - 0.5 * (xs[1] - xs[0]), xs[-1] + 0.5 * (xs[-1] - xs[-2]))
                 ax.set_ylim(ys[0] - 0.5 * (ys[1] - ys[0]), ys[-1] + 0.5 * (ys[-1] - ys[-2]))
             ax_p.set_title(f"stroboscopic period, from theta0 = {theta0:g}, omega0 = {omega0:g}")
-            ax_l.set_title(f"largest Lyapunov exponent, from theta0 = {theta0:g}, omega0 = {omega0:g}")
+            ax_l.set_title(f"largest Lyapunov exponent, from theta0 = {theta0:g}, omega0 = {omega0:g}"
+                           + ("\n(white: escaped, no exponent)" if part["escaped"].any() else ""))
             ax_p.legend(handles=[Patch(facecolor=c, edgecolor="0.5", label=n) for c, n in zip(colours, cls_names)],
                         fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
         handles = []
