@@ -248,3 +248,29 @@ def test_escaping_lanes_are_marked_and_a_model_parameter_axis_works():
     assert strong["period"].isna().all() and strong["lyapunov_exponent"].isna().all()
     assert set(strong["response"]) == {"escaped"} and not strong["chaotic"].any()
     assert result.scalars["share_escaped"] == pytest.approx(table["escaped"].mean())
+
+
+def test_a_chaotic_lane_agrees_with_forced_response_to_the_estimates_own_spread():
+    """Ueda's x'' + 0.05 x' + x^3 = 7.5 cos t (chaotic, largest exponent ~0.1 1/s in the literature).
+
+    Rounding differences between the two implementations grow at the exponent's rate, so after ~60
+    periods the two runs are different trajectories on the same attractor: their finite-time
+    exponents agree only to their statistical error, judged here by the estimates' own spreads."""
+    model = "model: {inertia: 1.0, damping: 0.05, torque: {law: polynomial, a: 0.0, y: 1.0}}\n"
+    settings = ("integration: {steps_per_period: 128, transient_periods: 200, window_periods: 64, max_period: 16, "
+                "lyapunov_periods: 300}\n")
+    ref = get_kind("forced_response").run_case(load_study_text(
+        "name: u\nkind: forced_response\n" + model + "forcing: {amplitude: 7.5, frequency: 1.0}\n"
+        "initial: {theta: 1.0, omega: 0.0}\n" + settings).cases[0]).scalars
+    s = get_kind("regime_map").run_case(load_study_text(
+        "name: m\nkind: regime_map\n" + model + "forcing: {amplitude: 7.5, frequency: 1.0}\n"
+        "initial: {theta: [1.0], omega: [0.0]}\n"
+        "grid:\n  x: {parameter: forcing.amplitude, start: 7.0, stop: 8.0, num: 2}\n"
+        "  y: {parameter: forcing.frequency, start: 1.0, stop: 1.1, num: 2}\n" + settings +
+        "points: {name: [ueda], x: [7.5], y: [1.0]}\n").cases[0]).scalars
+    assert ref["response"] == s["ueda_response"] == "chaotic"
+    assert s["ueda_lyapunov_method"] == ref["lyapunov_method"] == "benettin"
+    assert ref["lyapunov_converged"] and s["ueda_lyapunov_converged"]
+    tolerance = 3 * (ref["lyapunov_spread"] + s["ueda_lyapunov_spread"])  # measured: 0.002 against 0.024
+    assert abs(s["ueda_lyapunov_exponent"] - ref["lyapunov_exponent"]) <= tolerance
+    assert 0.05 < s["ueda_lyapunov_exponent"] < 0.2

@@ -375,6 +375,7 @@ class RegimeMapKind(Kind):
             s.put(f"{name}_period", float(r.period[lane]), "1")
             s.put(f"{name}_settled_at_period", float(r.settled_at[lane]), "1")
             s.put(f"{name}_lyapunov_exponent", float(r.exponent[lane]), "1/s")
+            s.put(f"{name}_lyapunov_spread", float(r.spread[lane]), "1/s")
             s.put(f"{name}_lyapunov_converged", bool(r.converged[lane]))
             s.put(f"{name}_lyapunov_method", str(r.method[lane]))
             s.put(f"{name}_chaotic", bool(r.chaotic[lane]))

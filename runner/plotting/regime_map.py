@@ -104,7 +104,7 @@ def plot_regime_map(stored: StoredStudy) -> list[Path]:
             gx, gy = np.meshgrid(xs, ys)
             for ax in (ax_p, ax_l):
                 if chaotic.any():
-                    ax.plot(gx[chaotic], gy[chaotic], "x", color="yellow", ms=6, mew=1.5)
+                    ax.plot(gx[chaotic], gy[chaotic], "x", color="gold", ms=6, mew=1.5)
                 for k, name in enumerate(names):
                     if int(row.get(f"{name}_initial", 0)) != start:
                         continue
@@ -126,7 +126,7 @@ def plot_regime_map(stored: StoredStudy) -> list[Path]:
                                   mec="magenta", mew=2.0,
                                   label=f"{text}: here {row.get(f'{name}_response', '?')}"))
         if (frame["chaotic"].to_numpy(dtype=bool)).any():
-            handles.append(Line2D([], [], ls="none", marker="x", color="yellow", mec="black", ms=7,
+            handles.append(Line2D([], [], ls="none", marker="x", color="gold", ms=7, mew=1.5,
                                   label="chaotic (converged positive exponent)"))
         if handles:
             fig.legend(handles=handles, loc="outside lower center", ncol=min(3, len(handles)), fontsize=9,
