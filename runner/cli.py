@@ -19,7 +19,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Nonlinear dynamics of a compliant exoskeleton joint: run declarative YAML studies into "
                     "Parquet results and reports, and build the joint as FMI 2.0 and 3.0 FMUs.",
         epilog="Run 'cjoint COMMAND --help' for a command's options. Set CJOINT_DEBUG=1 for tracebacks.")
-    parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
+    parser.add_argument("--version", action=_VersionAction)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
         try:
@@ -51,6 +51,17 @@ def _add_limits(p: argparse.ArgumentParser) -> None:
                    help=f"refuse a study whose sweep expands to more than N cases (default {DEFAULT_MAX_CASES:,})")
     p.add_argument("--max-steps", type=_positive_int, default=None, metavar="N",
                    help=f"refuse a simulation that takes more than N fixed steps (default {DEFAULT_MAX_STEPS:.0e})")
+
+
+class _VersionAction(argparse.Action):
+    """--version, read from the package metadata only when asked (importlib.metadata costs ~0.1 s at start-up)."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0,
+                         help=help or "show program's version number and exit")
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        parser.exit(message=f"{parser.prog} {_version()}\n")
 
 
 def _version() -> str:

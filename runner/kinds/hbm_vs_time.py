@@ -16,6 +16,15 @@ Thesis Ch. 5.3 took w and A at the one-term curve's maximum (``frequency_at: pea
 the integration at theta = A, theta' = 0 (``start: one_term_amplitude``) and compared it with
 A cos(w t), dropping the phase: that comparison over the first periods is reported too
 (``thesis_style_max_error``), labelled as such.
+
+The integration is DOP853 (scipy, per case, tight tolerances) or the model core's compiled
+RK4 (``method: rk4``, ``substeps`` steps per stored sample), some hundred times faster over the
+long transients of a lightly damped joint. RK4's error is measured, not assumed: its
+steady orbit is closed by Newton on the period map at the step h and at h/2 (each map's own
+fixed point, so no transient is left in the difference), and Richardson's estimate
+16/15 |theta_h - theta_h/2| plus the measured periods' distance from the h-orbit is recorded as
+``integration_error`` (rad), a bound on the measured steady state's error to compare with the
+claims' tolerances.
 """
 
 from __future__ import annotations
@@ -30,7 +39,7 @@ from fmu_src.model import PolynomialTorque
 
 from ..analysis import hbm, mhbm
 from ..analysis.forced.measures import half_peak_to_peak, measure_trajectory
-from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory
+from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory, integrate_periods
 from ..analysis.forced.settling import integrate_until_repeating
 from ..backends import Trajectory
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
@@ -42,6 +51,8 @@ class IntegrationSpec(Strict):
     """How the reference integration runs and when its transient counts as over."""
 
     method: Literal["dop853", "rk4"] = "dop853"
+    substeps: int = Field(1, ge=1, le=64, description="rk4: RK4 steps per stored sample (h = 2 pi / "
+                                                        "(steps_per_period * substeps) in forcing phase)")
     rtol: float = Field(1e-11, gt=0, lt=1)
     atol: float = Field(1e-12, gt=0)
     steps_per_period: int = Field(256, ge=16, le=8192, description="samples (RK4 steps) per forcing period")
@@ -75,6 +86,53 @@ def _one_term(co: hbm.DuffingCoefficients | None, omega: float) -> tuple[np.ndar
         return np.array([]), np.array([])
     amps = hbm.amplitudes(co, omega)
     return amps, hbm.phase(co, omega, amps)
+
+
+def _period_map(joint, states: np.ndarray, steps: int, every: int) -> np.ndarray:
+    """One forcing period from each column of ``states`` (2, n) by the compiled RK4 (``steps`` steps),
+    sampled every ``every`` steps: shape (steps // every + 1, 2, n)."""
+    return integrate_periods(joint, states, 1, steps, sample_every=every, method="rk4").y
+
+
+def rk4_orbit(joint, state: np.ndarray, steps: int, max_iter: int = 12) -> np.ndarray | None:
+    """The fixed point of the RK4 period map (``steps`` steps per period) next to ``state``, or None.
+
+    Newton with the map's Jacobian by central differences: the five states (base, +-d theta,
+    +-d omega) are lanes of one compiled batch, so an iteration costs one period of five lanes.
+    Converged when the map moves the point by at most 1e-12 of its size (rounding over a period)."""
+    p = np.asarray(state, dtype=float).copy()
+    size = max(float(np.hypot(*p)), 1e-12)
+    d = 1e-5 * size
+    probes = np.array([[0, 0], [d, 0], [-d, 0], [0, d], [0, -d]]).T
+    for _ in range(max_iter):
+        end = _period_map(joint, p[:, None] + probes, steps, steps)[-1]
+        f = end[:, 0] - p
+        if not np.all(np.isfinite(end)):
+            return None
+        if np.linalg.norm(f) <= 1e-12 * size:
+            return p
+        jac = np.stack([(end[:, 1] - end[:, 2]) / (2 * d), (end[:, 3] - end[:, 4]) / (2 * d)], axis=1) - np.eye(2)
+        p = p - np.linalg.solve(jac, f)
+    return None
+
+
+def rk4_error_bound(joint, measured: np.ndarray, spp: int, substeps: int) -> float:
+    """A bound on the error of theta in ``measured`` (whole periods from phase 0, spp samples each, RK4 of
+    spp * substeps steps per period): Richardson's 16/15 |theta_h - theta_h/2| between the orbits of the
+    RK4 maps at h and h/2, plus the largest distance of the measured samples from the h-orbit.
+    inf when an orbit cannot be closed (not settled, escaped or chaotic)."""
+    steps = spp * substeps
+    orbit_h = rk4_orbit(joint, measured[0], steps)
+    orbit_h2 = None if orbit_h is None else rk4_orbit(joint, orbit_h, 2 * steps)
+    if orbit_h2 is None:
+        return float("inf")
+    theta_h = _period_map(joint, orbit_h[:, None], steps, substeps)[:, 0, 0]
+    theta_h2 = _period_map(joint, orbit_h2[:, None], 2 * steps, 2 * substeps)[:, 0, 0]
+    richardson = 16.0 / 15.0 * float(np.max(np.abs(theta_h - theta_h2)))
+    periods = (len(measured) - 1) // spp
+    tail = measured[: periods * spp, 0].reshape(periods, spp)
+    remainder = float(np.max(np.abs(tail - theta_h[:-1])))
+    return richardson + remainder
 
 
 def _stored_samples(n: int, start: int, spp: int, max_transient: int = 40000) -> np.ndarray:
@@ -127,11 +185,15 @@ class HbmVsTime(Kind):
 
         spec = case.integration
         spp = spec.steps_per_period
+        sub = spec.substeps if spec.method == "rk4" else 1
         tau, y, skip, settled = integrate_until_repeating(
-            joint, y0, spec.steps_per_period, spec.measure_periods, spec.transient_periods, spec.chunk_periods,
+            joint, y0, spp * sub, spec.measure_periods, spec.transient_periods, spec.chunk_periods,
             spec.max_periods, spec.settle_tol, spec.method, spec.rtol, spec.atol)
+        tau, y = tau[::sub], y[::sub]  # the stored samples; the stroboscopic points are among them
         n_per = (len(tau) - 1) // spp
         start = (n_per - spec.measure_periods) * spp
+        if spec.method == "rk4":
+            s.put("integration_error", rk4_error_bound(joint, y[start:], spp, sub), "rad")
         tail = PhaseTrajectory(tau=tau[start:] - tau[start], omega=np.asarray(omega), y=y[start:])
         measured = measure_trajectory(tail, spp)
         amp_t, amp1_t, ph_t = float(measured.amplitude), float(measured.first_harmonic), float(measured.phase)
