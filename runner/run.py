@@ -12,7 +12,7 @@ from .execution import FAULT_ENV, CaseTask, Outcome, RunOptions, case_key, execu
 from .execution.records import MANIFEST_COLUMNS, MANIFEST_UNITS
 from .progress import study_progress
 from .provenance import now, provenance
-from .store import StoredStudy, StudyStore
+from .store import StudyStore
 from .study import Study
 from .frames import UNITS_NAME, study_units
 from .study.flatten import column_types, flatten
@@ -87,10 +87,10 @@ def _run_locked(study: Study, store: StudyStore, opts: RunOptions) -> StudySumma
     store.write_json(UNITS_NAME, study_units(store.dir))
     plots: list[Path] = []
     if not outcome.interrupted:
-        from .plotting import plot_study
+        from .freshness import plot_if_stale
 
         try:
-            plots = plot_study(study.kind, StoredStudy.open(store))
+            plots = plot_if_stale(study.kind, store)  # redrawn unless code and data are as when last drawn
             (store.dir / "plot_error.json").unlink(missing_ok=True)  # a stale error of an earlier run
         except Exception as exc:  # a failed plot must not lose the computed results
             store.write_json("plot_error.json", {"error": f"{type(exc).__name__}: {exc}"})

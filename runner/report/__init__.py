@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable
 
+from ..freshness import forget
 from ..reference.claims_file import REFERENCE_DIR
 from ..reference.verdicts_file import StudyVerdicts
 from .index import INDEX_NAME, read_study_verdicts, write_index
@@ -58,6 +59,7 @@ def write_reports(root: Path, reference_dir: Path = REFERENCE_DIR, studies: Iter
             written.append(write_study_report(folder, reference_dir, index_href=f"../{INDEX_NAME}"))
         except Exception as exc:  # noqa: BLE001 - reported, the other studies go on
             print(f"warning: report of {folder.name} failed: {type(exc).__name__}: {exc}", file=sys.stderr)
+            forget(folder, "verdicts")  # the verdicts.json below replaces any that was up to date
             failed = StudyVerdicts(folder.name, error=f"report failed: {type(exc).__name__}: {exc}")
             failed.write(folder)
             written.append(failed)

@@ -2,7 +2,8 @@
 provenance.
 
 Everything is read from the stored results (manifest, case files, provenance.json,
-plots/), so ``cjoint report`` can regenerate it without running anything. The report
+plots/), so ``cjoint report`` can regenerate it without running anything; verdicts and
+claim figures whose inputs are unchanged are kept (``runner.freshness``). The report
 writes only report.html, verdicts.json and its own figures (plots/claim-*.png) in the
 study folder. The verdict table is drawn from the same ``ClaimVerdict`` records that go
 into verdicts.json, so the page and the file cannot disagree.
@@ -21,6 +22,7 @@ from ..reference.claims_file import REFERENCE_DIR, claims_of_study
 from ..reference.evaluate import StudyResults, evaluate_claims
 from ..reference.verdicts_file import ClaimVerdict, StudyVerdicts
 from ..frames import distinct_values
+from ..freshness import forget, fresh, inputs_digest, record, reference_digest
 from ..store import atomic_write_bytes
 from ..study.problems import StudyError
 from ..wording import counted
@@ -38,8 +40,30 @@ SCALAR_CAPTION = "scalar claims: computed against claimed value (claims of value
 
 def write_study_report(study_dir: Path, reference_dir: Path = REFERENCE_DIR, index_href: str | None = None
                        ) -> StudyVerdicts:
-    """Evaluate the study's claims, write its verdicts.json and report.html; returns the verdicts."""
+    """Evaluate the study's claims, write its verdicts.json and report.html; returns the verdicts.
+
+    The verdicts and the claim figures are kept as they are when the code, the study's data
+    and the reference folder are those they were drawn from (``runner.freshness``);
+    report.html, which shows the latest run's provenance and wall times, is always rewritten."""
     results = StudyResults(study_dir)
+    digest = inputs_digest(results.dir, "verdicts", reference_digest(reference_dir))
+    entry = fresh(results.dir, "verdicts", digest)
+    if entry is not None:
+        verdicts = StudyVerdicts.read(results.dir)
+        figures = {claim: results.dir / name for claim, name in entry["figures"].items()}
+    else:
+        forget(results.dir, "verdicts")
+        verdicts, written, figures = _judge(results, reference_dir)
+        base = results.dir.resolve()
+        record(results.dir, "verdicts", digest, [written, *figures.values()],
+               figures={claim: path.resolve().relative_to(base).as_posix() for claim, path in figures.items()})
+    body = _render(results, verdicts, figures, index_href)
+    atomic_write_bytes(results.dir / REPORT_NAME, h.page(f"{verdicts.study}: report", body, SCRIPT).encode())
+    return verdicts
+
+
+def _judge(results: StudyResults, reference_dir: Path) -> tuple[StudyVerdicts, Path, dict[str, Path]]:
+    """The claims judged against the stored results: verdicts (written to verdicts.json, its path) and figures."""
     meta = results.meta
     manifest = results.manifest
     verdicts = StudyVerdicts(results.name, meta.get("kind", ""), meta.get("title") or "", meta.get("source") or "",
@@ -52,11 +76,8 @@ def write_study_report(study_dir: Path, reference_dir: Path = REFERENCE_DIR, ind
         except StudyError as exc:
             verdicts.error = "; ".join(str(p) for p in exc.problems)
     verdicts.claims = [ClaimVerdict.of(r) for r in claim_results]
-    verdicts.write(results.dir)
-    figures = _claim_figures(results, claim_results)
-    body = _render(results, verdicts, figures, index_href)
-    atomic_write_bytes(results.dir / REPORT_NAME, h.page(f"{verdicts.study}: report", body, SCRIPT).encode())
-    return verdicts
+    written = verdicts.write(results.dir)
+    return verdicts, written, _claim_figures(results, claim_results)
 
 
 def disagreement(v: ClaimVerdict) -> str:
