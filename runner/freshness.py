@@ -82,7 +82,7 @@ def study_data_digest(folder: Path) -> str:
 
 def reference_digest(reference_dir: Path) -> str:
     """SHA-256 of every file under the reference folder (claims files and the data they compare with)."""
-    h = hashlib.sha256(str(Path(reference_dir).resolve()).encode() + b"\0")
+    h = hashlib.sha256(b"reference\0")  # the files' names and contents, not where the folder is
     if Path(reference_dir).is_dir():
         _update_with_files(h, sorted(p for p in Path(reference_dir).rglob("*") if p.is_file()), Path(reference_dir))
     return h.hexdigest()
