@@ -34,7 +34,18 @@ class UnitError(ValueError):
 
 @lru_cache(maxsize=1)
 def _registry():
-    import pint
+    import sys
+
+    # pint imports dask at start-up when it is installed (0.8 s), for Quantities of dask arrays, which the
+    # project never makes; hide it while pint loads unless it is loaded already (dask itself stays importable)
+    hide_dask = "dask" not in sys.modules
+    if hide_dask:
+        sys.modules["dask"] = None  # type: ignore[assignment]  # find_spec("dask") is then None
+    try:
+        import pint
+    finally:
+        if hide_dask and sys.modules.get("dask", 0) is None:
+            del sys.modules["dask"]
 
     ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     return ureg

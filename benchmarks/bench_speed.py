@@ -1,0 +1,152 @@
+"""Benchmark (d), issue 14 "Speed": start-up, a one-case study, a cached main-job re-run, and hbm_vs_time's
+compiled RK4 reference against its DOP853 path.
+
+Every command runs as a fresh process, in interleaved rounds with the reference
+``python -c "import pandas, pyarrow.parquet"`` (what any command that reads results must
+pay); the ratios to it are printed with the min and the median over the rounds, and the
+machine's load. hbm_vs_time is timed in process on one case of ch5_3_beyond_tau1_hardening
+(w = 2.5 rad/s from rest: 404 transient periods), the study's RK4 settings against the DOP853
+settings it had before (rtol 1e-10), in alternating rounds.
+
+    python benchmarks/bench_speed.py                      # fills a main-job folder in /tmp first (minutes)
+    python benchmarks/bench_speed.py --main DIR           # DIR: a folder `cjoint run studies/thesis` filled
+    python benchmarks/bench_speed.py --rounds 5 --skip-main
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from _common import ROOT, machine
+
+REFERENCE = [sys.executable, "-c", "import pandas, pyarrow.parquet"]
+CJOINT = [sys.executable, "-m", "runner.cli"]
+ONE_CASE = ROOT / "studies" / "thesis" / "fig2_5_torque_fit_N3_F20.yaml"
+HBM_STUDY = ROOT / "studies" / "thesis" / "ch5_3_beyond_tau1_hardening.yaml"
+
+
+def _env() -> dict[str, str]:
+    return {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
+
+
+def wall(cmd: list[str], prepare=None) -> float:
+    """Seconds one fresh process of ``cmd`` takes (``prepare()`` first, untimed)."""
+    if prepare is not None:
+        prepare()
+    start = time.perf_counter()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT, env=_env())
+    return time.perf_counter() - start
+
+
+def interleaved(rounds: int, commands: dict[str, tuple[list[str], object]]) -> dict[str, list[float]]:
+    """Each command once per round, in turn (A B C A B C ...), so that load drifts hit them alike."""
+    times: dict[str, list[float]] = {name: [] for name in commands}
+    for _ in range(rounds):
+        for name, (cmd, prepare) in commands.items():
+            times[name].append(wall(cmd, prepare))
+    return times
+
+
+def report(times: dict[str, list[float]], reference: str) -> None:
+    ref_min, ref_med = min(times[reference]), statistics.median(times[reference])
+    print(f"{'':34s} {'min s':>8s} {'median s':>9s} {'min / ref':>10s} {'median / ref':>13s}")
+    for name, ts in times.items():
+        print(f"{name:34s} {min(ts):8.2f} {statistics.median(ts):9.2f} {min(ts) / ref_min:10.2f} "
+              f"{statistics.median(ts) / ref_med:13.2f}")
+
+
+def fill_main(folder: Path) -> None:
+    """Run the main job into ``folder`` until a re-run has nothing left to compute or draw (two runs)."""
+    for label in ("first run (computes)", "second run (stamps the figures of the new code)"):
+        start = time.perf_counter()
+        subprocess.run(CJOINT + ["run", "studies/thesis", "--out", str(folder), "-q"], check=True,
+                       stdout=subprocess.DEVNULL, cwd=ROOT, env=_env())
+        print(f"main job, {label}: {time.perf_counter() - start:.0f} s", flush=True)
+
+
+def bench_commands(rounds: int, main: Path | None) -> None:
+    tmp = Path(tempfile.mkdtemp(prefix="cjoint-bench-"))
+    one_case_out = tmp / "one-case"
+    cached_one = tmp / "one-case-cached"
+    subprocess.run(CJOINT + ["run", str(ONE_CASE), "--out", str(cached_one), "-q"], check=True,
+                   stdout=subprocess.DEVNULL, cwd=ROOT, env=_env())
+
+    def fresh_folder() -> None:
+        subprocess.run(["rm", "-rf", str(one_case_out)], check=True)
+
+    commands = {
+        "import pandas, pyarrow.parquet": (REFERENCE, None),
+        "cjoint --help": (CJOINT + ["--help"], None),
+        "cjoint schema": (CJOINT + ["schema"], None),
+        "cjoint validate studies/thesis": (CJOINT + ["validate", "studies/thesis"], None),
+        "cjoint run one-case study (fresh)": (CJOINT + ["run", str(ONE_CASE), "--out", str(one_case_out), "-q"],
+                                              fresh_folder),
+        "cjoint run one-case study (cached)": (CJOINT + ["run", str(ONE_CASE), "--out", str(cached_one), "-q"], None),
+    }
+    if main is not None:
+        commands["cjoint run studies/thesis (cached)"] = (CJOINT + ["run", "studies/thesis", "--out", str(main), "-q"],
+                                                          None)
+    report(interleaved(rounds, commands), "import pandas, pyarrow.parquet")
+
+
+def bench_hbm(rounds: int) -> None:
+    sys.path.insert(0, str(ROOT))
+    from runner.kinds import get_kind
+    from runner.study import load_study, parse_override
+
+    kind = get_kind("hbm_vs_time")
+    pick = ("forcing.frequency", 2.5), ("start", "given")
+
+    def case(*overrides: str):
+        study = load_study(HBM_STUDY, dict(parse_override(o) for o in overrides))
+        return next(c for c in study.cases if c.forcing.frequency == pick[0][1] and c.start == pick[1][1])
+
+    rk4 = case()
+    dop = case("integration.method=dop853", "integration.rtol=1e-10", "integration.atol=1e-12",
+               "integration.substeps=1")
+    kind.run_case(rk4)  # compile (or load) the kernels outside the timing
+    times: dict[str, list[float]] = {"DOP853 rtol 1e-10 (before)": [], "compiled RK4, 4 substeps (now)": []}
+    results = {}
+    for _ in range(rounds):
+        for name, c in zip(times, (dop, rk4)):
+            start = time.perf_counter()
+            results[name] = kind.run_case(c).scalars
+            times[name].append(time.perf_counter() - start)
+    (dn, dt), (rn, rt) = times.items()
+    print(f"hbm_vs_time, {HBM_STUDY.stem}, w = 2.5 rad/s from rest ({results[rn]['transient_periods']} transient "
+          f"periods), {rounds} alternating rounds:")
+    for name, ts in times.items():
+        print(f"  {name:32s} min {min(ts):7.2f} s, median {statistics.median(ts):7.2f} s")
+    print(f"  DOP853 / RK4: min {min(dt) / min(rt):.0f}x, median {statistics.median(dt) / statistics.median(rt):.0f}x")
+    d, r = results[dn], results[rn]
+    print(f"  amplitude_time: DOP853 {d['amplitude_time']:.12f}, RK4 {r['amplitude_time']:.12f} rad "
+          f"(|diff| {abs(d['amplitude_time'] - r['amplitude_time']):.1e}; RK4 integration_error "
+          f"{r['integration_error']:.1e} rad)")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--main", type=Path, default=None, help="a results folder of `cjoint run studies/thesis`")
+    parser.add_argument("--skip-main", action="store_true", help="leave out the cached main-job re-run")
+    parser.add_argument("--rounds", type=int, default=3)
+    args = parser.parse_args()
+    print(machine())
+    main_dir = None
+    if not args.skip_main:
+        main_dir = args.main or Path(tempfile.gettempdir()) / "cjoint-bench-main"
+        if args.main is None or not (main_dir / "index.html").exists():
+            fill_main(main_dir)
+    bench_commands(args.rounds, main_dir)
+    bench_hbm(max(2, args.rounds - 1))
+    print(machine())  # the load after the run too
+
+
+if __name__ == "__main__":
+    main()
