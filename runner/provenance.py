@@ -57,13 +57,19 @@ def git_commit() -> str | None:
 
 
 def versions() -> dict[str, str]:
-    out = {}
+    return dict(_versions())
+
+
+@lru_cache(maxsize=1)
+def _versions() -> tuple[tuple[str, str], ...]:
+    """Read once per process: each lookup parses a package's metadata (5 s for the 41 studies of a run)."""
+    out = []
     for name in PACKAGES:
         try:
-            out[name] = metadata.version(name)
+            out.append((name, metadata.version(name)))
         except metadata.PackageNotFoundError:
             continue
-    return out
+    return tuple(out)
 
 
 def provenance(study_path: Path, content_hash: str, started: str, finished: str, extra: dict[str, Any]) -> dict[str, Any]:
