@@ -10,6 +10,7 @@ settings it had before (rtol 1e-10), in alternating rounds.
 
     python benchmarks/bench_speed.py                      # fills a main-job folder in /tmp first (minutes)
     python benchmarks/bench_speed.py --main DIR           # DIR: a folder `cjoint run studies/thesis` filled
+                                                          # (or CJOINT_BENCH_MAIN=DIR, as run_all.py passes none)
     python benchmarks/bench_speed.py --rounds 5 --skip-main
 """
 
@@ -64,7 +65,7 @@ def report(times: dict[str, list[float]], reference: str) -> None:
 
 def fill_main(folder: Path) -> None:
     """Run the main job into ``folder`` until a re-run has nothing left to compute or draw (two runs)."""
-    for label in ("first run (computes)", "second run (stamps the figures of the new code)"):
+    for label in ("run 1 (computes what is missing, redraws what changed)", "run 2 (cached)"):
         start = time.perf_counter()
         subprocess.run(CJOINT + ["run", "studies/thesis", "--out", str(folder), "-q"], check=True,
                        stdout=subprocess.DEVNULL, cwd=ROOT, env=_env())
@@ -133,16 +134,17 @@ def bench_hbm(rounds: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--main", type=Path, default=None, help="a results folder of `cjoint run studies/thesis`")
+    parser.add_argument("--main", type=Path, default=os.environ.get("CJOINT_BENCH_MAIN") or None,
+                        help="a results folder of `cjoint run studies/thesis` (default: $CJOINT_BENCH_MAIN, else one "
+                             "filled in the temporary folder first)")
     parser.add_argument("--skip-main", action="store_true", help="leave out the cached main-job re-run")
     parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args()
     print(machine())
     main_dir = None
     if not args.skip_main:
-        main_dir = args.main or Path(tempfile.gettempdir()) / "cjoint-bench-main"
-        if args.main is None or not (main_dir / "index.html").exists():
-            fill_main(main_dir)
+        main_dir = Path(args.main) if args.main else Path(tempfile.gettempdir()) / "cjoint-bench-main"
+        fill_main(main_dir)  # cheap when main_dir is filled already: two cached runs, the second stamps nothing
     bench_commands(args.rounds, main_dir)
     bench_hbm(max(2, args.rounds - 1))
     print(machine())  # the load after the run too

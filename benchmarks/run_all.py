@@ -2,6 +2,7 @@
 
     python benchmarks/run_all.py            # all: startup, sweep, tangent, dask, fmu, speed (if present)
     python benchmarks/run_all.py sweep dask # a selection
+    CJOINT_BENCH_MAIN=DIR python benchmarks/run_all.py speed   # speed: re-run a filled main-job folder DIR
 
 Benchmarks are not tests: they print times and ratios measured in one run (see
 BENCHMARKS.md for recorded figures) and assert nothing about speed.

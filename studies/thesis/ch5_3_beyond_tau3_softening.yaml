@@ -18,7 +18,7 @@ harmonics: 11
 # The reference is the compiled RK4 (4 steps per sample, h = 2 pi / 512 in phase): its error,
 # measured per case by step halving on the closed orbit, is recorded as integration_error
 # (at most ~1e-6 rad, against the claims' 0.01 and 0.008 rad); DOP853 gave the same numbers
-# to that error at ~50 times the cost (tests/test_hbm_vs_time_rk4.py, BENCHMARKS.md).
+# to that error (the scalars within 4e-8 rad) at 6-13 times the cost (tests/test_hbm_vs_time_rk4.py, BENCHMARKS.md).
 integration: {method: rk4, substeps: 4, steps_per_period: 128, settle_tol: 1.0e-7}
 sweep:
   parameters:
