@@ -41,3 +41,27 @@ def closed_form(t, theta0: float, inertia: float, damping: float, stiffness: flo
     beta = damping / (2 * inertia)
     wd = np.sqrt(stiffness / inertia - beta**2)
     return theta0 * np.exp(-beta * t) * (np.cos(wd * t) + beta / wd * np.sin(wd * t))
+
+
+# Two wells (a = -1 < 0: a double-well joint), lightly forced: two period-1 attractors, one in each well.
+BASINS = """\
+name: basins
+kind: basin_map
+model: {inertia: 1.0, damping: 0.5, torque: {law: polynomial, a: -1.0, y: 1.0}}
+forcing: {amplitude: 0.05, frequency: 1.0}
+grid:
+  theta: {start: -1.5, stop: 1.5, num: 6}
+  omega: {start: -0.5, stop: 0.5, num: 5}
+integration: {steps_per_period: 64, transient_periods: 40, window_periods: 17, max_period: 8}
+"""
+
+
+def run_basins(folder: Path) -> Path:
+    """Run the small basin map with `cjoint run` into ``folder/results``; returns the study folder."""
+    from runner.cli import main
+
+    study = folder / "basins.yaml"
+    study.write_text(BASINS)
+    out = folder / "results"
+    assert main(["run", str(study), "--out", str(out), "-q", "--workers", "1", "--no-report"]) == 0
+    return out / "basins"

@@ -287,7 +287,7 @@ def test_linear_frequency_response_is_the_exact_linear_amplitude(write_study, tm
     frame = case_frame(folder)
     im, ip = 0.554, 746.4011
     i_eff, force = im * ip / (im + ip), 2000.0 * ip / (im + ip)
-    w = frame["omega"].to_numpy()
+    w = frame["forcing_frequency"].to_numpy()
     exact = force / np.sqrt((1373.4157 - i_eff * w**2) ** 2 + (22.0 * w) ** 2)
     np.testing.assert_allclose(frame["amplitude_1"], exact, rtol=1e-10)
     swept = frame["amplitude_sweep_up"].to_numpy()

@@ -11,6 +11,7 @@ import pytest
 from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
 from runner.analysis import hbm
 from runner.cli import main
+from results_support import BASINS
 
 FORCED = """
 name: forced
@@ -43,17 +44,6 @@ frequency: 1.2
 amplitudes: {start: 0.20, stop: 0.29, num: 10}
 initial: {theta: 1.0, omega: 0.0}
 integration: {steps_per_period: 64, initial_settle_periods: 150, settle_periods: 60, record_periods: 17, max_period: 8}
-"""
-
-BASINS = """
-name: basins
-kind: basin_map
-model: {inertia: 1.0, damping: 0.5, torque: {law: polynomial, a: -1.0, y: 1.0}}
-forcing: {amplitude: 0.05, frequency: 1.0}
-grid:
-  theta: {start: -1.5, stop: 1.5, num: 6}
-  omega: {start: -0.5, stop: 0.5, num: 5}
-integration: {steps_per_period: 64, transient_periods: 40, window_periods: 17, max_period: 8}
 """
 
 
@@ -102,9 +92,9 @@ def test_frequency_sweep_jumps_within_one_step_of_the_one_term_folds(write_study
     assert row["bend"] == "hardening" and row["probe0_branches"] == 2
     table = pd.read_parquet(folder / "cases" / "case-0000.parquet")
     assert set(table["curve"]) == {"sweep_up", "sweep_down", "hbm_one_term"}
-    assert not table["omega"].isna().any()
+    assert not table["forcing_frequency"].isna().any()
     # away from the folds the time-domain amplitude agrees with the one-term curve (one solution there)
-    up = table[table["curve"] == "sweep_up"].set_index("omega")["first_harmonic"]
+    up = table[table["curve"] == "sweep_up"].set_index("forcing_frequency")["first_harmonic"]
     co = hbm.duffing_coefficients(joint)
     for w in (0.9, 1.8):
         assert up.loc[w] == pytest.approx(hbm.amplitudes(co, w)[-1], rel=0.02)
@@ -120,9 +110,13 @@ def test_amplitude_sweep_finds_the_period_doubling(write_study, tmp_path):
 
 
 def test_basin_map_separates_the_two_wells(write_study, tmp_path):
-    _, m = _run(write_study, tmp_path, BASINS, "basins")
+    folder, m = _run(write_study, tmp_path, BASINS, "basins")
     row = m.iloc[0]
-    assert row["attractors"] == 2 and row["attractor_periods"] == "1,1"
+    assert row["attractors"] == 2 and list(row["attractor_periods"]) == [1, 1]
+    table = pd.read_parquet(folder / "cases" / "case-0000.parquet")
+    shares = [float(np.mean(table["label"] == k)) for k in (0, 1)]  # counted from the labelled grid
+    assert list(row["attractor_shares"]) == pytest.approx(shares, rel=1e-15) and sum(shares) == pytest.approx(1.0)
+    assert row["largest_basin_share"] == max(shares)
     assert row["not_periodic_share"] == 0 and row["escaped_share"] == 0
     assert np.sign(row["attractor0_theta"]) != np.sign(row["attractor1_theta"])
     assert all(abs(abs(row[f"attractor{k}_theta"]) - 1.0) < 0.3 for k in (0, 1))  # near the wells at +-1

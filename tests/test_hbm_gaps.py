@@ -48,7 +48,7 @@ def test_a_failed_frequency_is_a_gap_and_the_branch_goes_on(monkeypatch):
     s, table = result.scalars, result.trajectory.columns
     assert clean.scalars["hbm_gaps"] == 0 and s["hbm_gaps"] >= 1
     assert WINDOW[0] - 0.02 <= s["hbm_gap_first"] <= WINDOW[1]
-    hb = table["omega"][table["curve"] == "hbm_H3"]
+    hb = table["forcing_frequency"][table["curve"] == "hbm_H3"]
     assert hb.min() < WINDOW[0] and hb.max() > WINDOW[1] + 0.01  # restarted past the gap, to the end
     assert not np.any((hb > WINDOW[0] + 1e-9) & (hb < WINDOW[1] - 1e-9))
     for d in ("up", "down"):  # the sweep is untouched by the continuation's failure

@@ -116,9 +116,9 @@ def test_backbone_kind_classifies_and_matches_the_energy_integral():
         assert res.trajectory.time is None
         assert res.scalars["character"] == expected
         assert res.scalars["hbm_rel_error_max"] < 1e-7
-        np.testing.assert_allclose(table["omega_hbm"], table["omega_exact"], rtol=1e-7)
+        np.testing.assert_allclose(table["frequency_hbm"], table["frequency_exact"], rtol=1e-7)
         joint = PendulumJoint(inertia=1.0, torque=PolynomialTorque(case.model.torque.a, case.model.torque.y))
-        np.testing.assert_allclose(table["omega_exact"], mhbm.free_frequency(joint, table["peak"]), rtol=1e-14)
+        np.testing.assert_allclose(table["frequency_exact"], mhbm.free_frequency(joint, table["peak"]), rtol=1e-14)
 
 
 def test_hbm_vs_time_on_a_linear_oscillator_against_its_exact_solution():
@@ -131,7 +131,7 @@ def test_hbm_vs_time_on_a_linear_oscillator_against_its_exact_solution():
     w = np.sqrt(c - b0**2 / 2)
     amp = t0 / np.hypot(c - w**2, b0 * w)
     phi = np.arctan2(b0 * w, c - w**2)
-    assert s["omega_forcing"] == pytest.approx(w, rel=1e-13)
+    assert s["forcing_frequency"] == pytest.approx(w, rel=1e-13)
     assert s["amplitude_hbm1"] == pytest.approx(amp, rel=1e-12)
     assert s["phase_hbm1"] == pytest.approx(phi, abs=1e-12)
     assert s["settled"] and s["transient_periods"] > 0

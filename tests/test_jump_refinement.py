@@ -67,7 +67,7 @@ def test_coarse_sweep_jumps_refined_to_the_folds(sweep):
     assert s["jump"] and s["jump_resolution"] == pytest.approx(1e-3)
     table = result.trajectory.columns
     h = table["curve"] == "hbm_H7"
-    omega, coeff_amp = table["omega"][h], table["amplitude"][h]
+    omega, coeff_amp = table["forcing_frequency"][h], table["amplitude"][h]
     for d in ("up", "down"):
         low, high = s[f"jump_{d}_bracket_low"], s[f"jump_{d}_bracket_high"]
         assert 0 < high - low <= 1e-3 + 1e-12

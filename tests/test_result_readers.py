@@ -18,7 +18,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
-from results_support import run_tiny
+from results_support import run_basins, run_tiny
 
 pl = pytest.importorskip("polars")
 duckdb = pytest.importorskip("duckdb")
@@ -165,22 +165,72 @@ def test_manifests_have_no_string_encoded_structures(written):
     assert con.execute("SELECT probes[1] FROM read_parquet(?)", [str(jump)]).fetchone() == (2.5,)
 
 
-def test_the_committed_baseline_still_has_the_old_encodings():
-    """The diff (runner/regression/encodings.py) accepts them; when the baseline is refreshed this test goes."""
-    assert null_typed_columns(_baseline_manifests())
-    assert string_encoded_structures(_baseline_manifests())
+def test_the_committed_baseline_has_the_new_encodings():
+    """The baseline was refreshed after issue 16: typed, unencoded columns (an older baseline still diffs:
+    runner/regression/encodings.py, tested in tests/test_diff.py)."""
+    assert null_typed_columns(_baseline_manifests()) == {}
+    assert string_encoded_structures(_baseline_manifests()) == {}
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="issue 16: 'omega' is the forcing frequency in frequency_sweep case files and the "
-                          "angular velocity in every other kind's (runner/kinds/frequency_sweep.py; proposed: "
-                          "'forcing_frequency', and a baseline refresh)")
+def _case_schemas(manifest: Path) -> list[pa.Schema]:
+    return [pq.read_schema(p) for p in sorted((manifest.parent / "cases").glob("case-*.parquet"))]
+
+
 def test_omega_means_angular_velocity_in_every_case_file():
-    sweeps = [m for m in _baseline_manifests() if _kind(m) == "frequency_sweep"]
-    assert sweeps, "no frequency_sweep study in the baseline"
-    offenders = [m.parent.name for m in sweeps
-                 if "omega" in pq.read_schema(next((m.parent / "cases").glob("case-*.parquet"))).names]
-    assert offenders == []
+    """``omega`` is the angular velocity theta' wherever it is a column (beside the angle ``theta`` it is the
+    derivative of); the frequency of a sweep or a frequency response is ``forcing_frequency``."""
+    manifests = _baseline_manifests()
+    kinds = {_kind(m) for m in manifests}
+    assert {"frequency_sweep", "sea_dynamics", "backbone", "free_vibration", "amplitude_sweep"} <= kinds
+    for m in manifests:
+        for schema in _case_schemas(m):
+            if "omega" in schema.names:
+                assert "theta" in schema.names, m.parent.name
+                assert schema.field("omega").metadata[b"unit"] == b"rad/s"
+            if _kind(m) == "frequency_sweep":
+                assert "forcing_frequency" in schema.names and "omega" not in schema.names, m.parent.name
+                assert schema.field("forcing_frequency").metadata[b"unit"] == b"rad/s"
+            assert not [n for n in schema.names if n.startswith("omega_") and n != "omega_motor"], m.parent.name
+        names = pq.read_schema(m).names
+        assert not [n for n in names if n.startswith("omega_at_max") or (n.startswith("probe") and
+                                                                          n.endswith("_omega"))], m.parent.name
+    jump = BASELINE / "ch4_fig4_7_jump_tau1" / "cases.parquet"
+    row = pl.read_parquet(jump).row(0, named=True)
+    assert row["probe0_frequency"] == pytest.approx(2.5, abs=0.05)  # the grid frequency nearest probes[0] = 2.5
+    assert row["frequency_at_max_up"] >= row["frequency_at_max_down"] > 0  # hardening: up climbs the branch
+
+
+@pytest.fixture(scope="module")
+def basins(tmp_path_factory) -> Path:
+    return run_basins(tmp_path_factory.mktemp("basins"))
+
+
+def test_basin_map_lists_are_list_columns_every_reader_reads(basins):
+    """attractor_periods / attractor_shares: list<int64> / list<double>, one item per attractor label."""
+    manifest, case = basins / "cases.parquet", str(basins / "cases" / "case-0000.parquet")
+    schema = pq.read_schema(manifest)
+    assert schema.field("attractor_periods").type == pa.list_(pa.int64())
+    assert schema.field("attractor_shares").type == pa.list_(pa.float64())
+    assert string_encoded_structures([manifest]) == {}
+    table = pq.read_table(manifest)
+    periods = table.column("attractor_periods").to_pylist()[0]
+    shares = table.column("attractor_shares").to_pylist()[0]
+    assert len(periods) == len(shares) == table.column("attractors").to_pylist()[0] >= 2
+    frame = pd.read_parquet(manifest)
+    assert list(frame.loc[0, "attractor_periods"]) == periods and list(frame.loc[0, "attractor_shares"]) == shares
+    polars = pl.read_parquet(manifest)
+    assert polars["attractor_periods"].dtype == pl.List(pl.Int64)
+    assert polars["attractor_shares"].dtype == pl.List(pl.Float64)
+    assert polars["attractor_shares"].to_list() == [shares]
+    con = duckdb.connect()
+    assert con.execute("SELECT attractor_periods, attractor_shares FROM read_parquet(?)",
+                       [str(manifest)]).fetchone() == (periods, shares)
+    # each share is the fraction of the case file's grid labelled with that attractor (SQL over both files)
+    for k, share in enumerate(shares):
+        (counted,) = con.execute("SELECT avg(CASE WHEN label = ? THEN 1.0 ELSE 0.0 END) FROM read_parquet(?)",
+                                 [k, case]).fetchone()
+        (listed,) = con.execute(f"SELECT attractor_shares[{k + 1}] FROM read_parquet(?)", [str(manifest)]).fetchone()
+        assert listed == share and counted == pytest.approx(share, rel=1e-12)
 
 
 def test_every_manifest_names_its_study(study, written):

@@ -24,7 +24,7 @@ claims:
     type: scalar
     source: thesis Ch. 5.3, text on Fig. 5.7
     quote: "(that is A = 0.08699 and omega = 9.5600)"
-    quantity: peak_omega_hbm1
+    quantity: peak_frequency_hbm1
     value: 9.56
     unit: rad/s
     rtol: 0.05

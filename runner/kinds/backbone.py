@@ -88,17 +88,17 @@ class Backbone(Kind):
         one = _one_term(joint, peaks)
         err_one, err_h = one / exact - 1.0, branch.omega / exact - 1.0
         columns = {"peak": peaks, "amplitude_hbm": branch.amplitude, "first_harmonic_hbm": branch.first_harmonic,
-                   "omega_one_term": one, "omega_hbm": branch.omega, "omega_exact": exact,
+                   "frequency_one_term": one, "frequency_hbm": branch.omega, "frequency_exact": exact,
                    "rel_error_one_term": err_one, "rel_error_hbm": err_h}
-        units = {"peak": "rad", "amplitude_hbm": "rad", "first_harmonic_hbm": "rad", "omega_one_term": "rad/s",
-                 "omega_hbm": "rad/s", "omega_exact": "rad/s", "rel_error_one_term": "1", "rel_error_hbm": "1"}
+        units = {"peak": "rad", "amplitude_hbm": "rad", "first_harmonic_hbm": "rad", "frequency_one_term": "rad/s",
+                 "frequency_hbm": "rad/s", "frequency_exact": "rad/s", "rel_error_one_term": "1", "rel_error_hbm": "1"}
         omega_linear = float(np.sqrt(tangent_stiffness(joint, np.array(0.0))))
         s = Scalars()
-        s.put("omega_linear", omega_linear, "rad/s")
+        s.put("frequency_linear", omega_linear, "rad/s")
         s.put("amplitude_max", float(peaks[-1]), "rad")
-        s.put("omega_exact_at_max", float(exact[-1]), "rad/s")
-        s.put("omega_one_term_at_max", float(one[-1]), "rad/s")
-        s.put("omega_hbm_at_max", float(branch.omega[-1]), "rad/s")
+        s.put("frequency_exact_at_max", float(exact[-1]), "rad/s")
+        s.put("frequency_one_term_at_max", float(one[-1]), "rad/s")
+        s.put("frequency_hbm_at_max", float(branch.omega[-1]), "rad/s")
         s.put("one_term_rel_error_max", float(np.max(np.abs(err_one))), "1")
         s.put("hbm_rel_error_max", float(np.max(np.abs(err_h))), "1")
         s.put("character", _character(omega_linear, float(exact[-1])))

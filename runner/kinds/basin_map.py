@@ -3,7 +3,8 @@
 Every initial condition of the grid advances in one RK4 batch; each is labelled by the
 attractor (identified by its stroboscopic cycle) it ends on, or as not periodic / escaped.
 Case file: one row per initial condition (theta0, omega0, label); manifest: the number of
-attractors, their periods and the share of the grid each one takes.
+attractors, their periods and the share of the grid each one takes (``attractor_periods``,
+``attractor_shares``: list columns, item k for the attractor labelled k).
 """
 
 from __future__ import annotations
@@ -81,8 +82,9 @@ class BasinMapKind(Kind):
         total = res.labels.size
         s = Scalars()
         s.put("attractors", len(res.attractors))
-        s.put("attractor_periods", ",".join(str(a.period) for a in res.attractors))
-        s.put("attractor_shares", ",".join(f"{a.count / total:.4f}" for a in res.attractors))
+        # list columns (Arrow list<int64> / list<double>), one item per attractor, in the order of the labels
+        s.put("attractor_periods", [int(a.period) for a in res.attractors])
+        s.put("attractor_shares", [a.count / total for a in res.attractors])
         s.put("largest_basin_share", max((a.count for a in res.attractors), default=0) / total)
         s.put("not_periodic_share", float(np.mean(res.labels == NOT_PERIODIC)))
         s.put("escaped_share", float(np.mean(res.labels == DIVERGED)))

@@ -186,7 +186,7 @@ def sweep_scalars(sweep: FrequencySweep, lane: int, rtol: float, s: Scalars) -> 
         finite = np.isfinite(a)
         k = int(np.nanargmax(a)) if finite.any() else 0
         s.put(f"amplitude_max_{name}", float(a[k]) if finite.any() else float("nan"), "rad")
-        s.put(f"omega_at_max_{name}", float(w[k]) if finite.any() else float("nan"), "rad/s")
+        s.put(f"frequency_at_max_{name}", float(w[k]) if finite.any() else float("nan"), "rad/s")
         s.put(f"escaped_{name}", int(np.sum(~finite)))
     both = np.concatenate([up, down])
     if np.isfinite(both).any():
@@ -214,7 +214,7 @@ def probe_scalars(omega: np.ndarray, up: np.ndarray, down: np.ndarray, probes: l
         i = int(np.argmin(np.abs(omega - p)))
         pair = np.array([up[i], down[i]])
         differ = hysteresis_interval(omega[i:i + 1], up[i:i + 1], down[i:i + 1], rtol).size > 0
-        s.put(f"probe{k}_omega", float(omega[i]), "rad/s")
+        s.put(f"probe{k}_frequency", float(omega[i]), "rad/s")
         s.put(f"probe{k}_amplitude_up", float(up[i]), "rad")
         s.put(f"probe{k}_amplitude_down", float(down[i]), "rad")
         s.put(f"probe{k}_amplitude_high", float(np.nanmax(pair)), "rad")
@@ -284,7 +284,7 @@ def refine_jumps(case: "FrequencySweepStudy", joint: PendulumJoint, sweep: Frequ
 def _rows(curve: str, branch: np.ndarray | int, omega, amplitude, first, phase, stable) -> dict[str, np.ndarray]:
     n = np.size(omega)
     return {"curve": np.full(n, curve, dtype=object), "branch": np.broadcast_to(branch, n).astype(int),
-            "omega": np.asarray(omega, float), "amplitude": np.asarray(amplitude, float),
+            "forcing_frequency": np.asarray(omega, float), "amplitude": np.asarray(amplitude, float),
             "first_harmonic": np.asarray(first, float), "phase": np.asarray(phase, float),
             "stable": np.asarray(stable, bool)}
 
@@ -402,7 +402,7 @@ class FrequencySweepKind(BatchedKind):
             refine_jumps(case, joint, sweep, lane, None if branch is None else [f.omega for f in branch.folds], s)
         table = _concat(parts)
         table["curve"] = table["curve"].astype(str)
-        table_units = {"omega": "rad/s", "amplitude": "rad", "first_harmonic": "rad", "phase": "rad"}
+        table_units = {"forcing_frequency": "rad/s", "amplitude": "rad", "first_harmonic": "rad", "phase": "rad"}
         return CaseResult.of(Trajectory(time=None, columns=table, units=table_units), s)
 
 def _linear_natural_frequency(joint: PendulumJoint) -> float:

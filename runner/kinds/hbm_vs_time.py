@@ -99,7 +99,7 @@ class HbmVsTime(Kind):
         if co is not None and co.B0 > 0:
             try:
                 peak = hbm.peak_response(co)
-                s.put("peak_omega_hbm1", peak.omega, "rad/s")
+                s.put("peak_frequency_hbm1", peak.omega, "rad/s")
                 s.put("peak_amplitude_hbm1", peak.amplitude, "rad")
             except ValueError:
                 peak = None
@@ -166,7 +166,7 @@ class HbmVsTime(Kind):
             s.put("rel_diff_hbm1", a1 / amp_t - 1.0, "1")
             s.put("max_error_hbm1", float(np.max(np.abs(columns["error_hbm1"][start:]))), "rad")
             s.put("thesis_style_max_error", float(np.max(np.abs(y[window, 0] - theta_thesis[window]))), "rad")
-        s.put("omega_forcing", omega, "rad/s")
+        s.put("forcing_frequency", omega, "rad/s")
         s.put("amplitude_time", amp_t, "rad")
         s.put("first_harmonic_time", amp1_t, "rad")
         s.put("phase_time", ph_t, "rad")

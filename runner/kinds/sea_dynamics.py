@@ -207,8 +207,8 @@ class SeaDynamics(Kind):
         bounded = np.isfinite(fr.amplitude) & (fr.amplitude < _escape_amplitude(joint.torque))
         amp = np.where(bounded, fr.amplitude, np.nan)
         stable = fr.stable & bounded
-        cols = {"omega": omegas}
-        units = {"omega": "rad/s"}
+        cols = {"forcing_frequency": omegas}
+        units = {"forcing_frequency": "rad/s"}
         for i in range(3):
             cols[f"amplitude_{i + 1}"], cols[f"stable_{i + 1}"] = amp[:, i], stable[:, i]
             units[f"amplitude_{i + 1}"] = "rad"

@@ -88,7 +88,7 @@ def plot_sea_dynamics(stored: StoredStudy) -> list[Path]:
     cases = list(stored.ok_cases())[:MAX_LINES]
     if not cases:
         return []
-    if "omega" in cases[0][1] and "time" not in cases[0][1]:
+    if "forcing_frequency" in cases[0][1]:
         return [_plot_response_sea_dynamics(stored, cases)]
     form = stored.manifest["form"].iloc[0] if "form" in stored.manifest else ""
     title = f"{title_of(stored)} [{form}]"
@@ -104,15 +104,15 @@ def _plot_response_sea_dynamics(stored, cases) -> Path:
         colour, label = f"C{n % 10}", stored.label(row)
         for i in range(1, 4):
             amp, stable = frame[f"amplitude_{i}"].to_numpy(), frame[f"stable_{i}"].to_numpy(dtype=bool)
-            ax.plot(frame["omega"], np.where(stable, amp, np.nan), "-", color=colour, lw=1.3,
+            ax.plot(frame["forcing_frequency"], np.where(stable, amp, np.nan), "-", color=colour, lw=1.3,
                     label=f"one-term HBM, {label}" if i == 1 else None)
-            ax.plot(frame["omega"], np.where(~stable, amp, np.nan), ":", color=colour, lw=1.0)
+            ax.plot(frame["forcing_frequency"], np.where(~stable, amp, np.nan), ":", color=colour, lw=1.0)
         if "amplitude_sweep_up" in frame:
-            ax.plot(frame["omega"], frame["amplitude_sweep_up"], "^", color=colour, ms=4,
+            ax.plot(frame["forcing_frequency"], frame["amplitude_sweep_up"], "^", color=colour, ms=4,
                     label=f"RK4 sweep up, {label}")
-            ax.plot(frame["omega"], frame["amplitude_sweep_down"], "v", color=colour, ms=4, mfc="none",
+            ax.plot(frame["forcing_frequency"], frame["amplitude_sweep_down"], "v", color=colour, ms=4, mfc="none",
                     label=f"RK4 sweep down, {label}")
-    ax.set_xlabel(axis_label("frequency omega", "rad/s"))
+    ax.set_xlabel(axis_label("forcing frequency w", "rad/s"))
     ax.set_ylabel(axis_label("error amplitude |e|", "rad"))
     ax.set_title("SEA error equation (Eq. 6.6): frequency response (dotted: unstable branch)", fontsize=9)
     ax.grid(True, alpha=0.3)

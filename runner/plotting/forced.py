@@ -90,18 +90,18 @@ def response_figure(stored, cases, path: Path, title: str) -> Path:
         for curve, marker in (("sweep_up", "^"), ("sweep_down", "v")):
             f = frame[frame["curve"] == curve]
             for ax, col in ((ax_a, "amplitude"), (ax_p, "phase")):
-                ax.plot(f["omega"], f[col], marker, color=color, ms=3.5, mfc="none" if curve == "sweep_down" else color,
+                ax.plot(f["forcing_frequency"], f[col], marker, color=color, ms=3.5, mfc="none" if curve == "sweep_down" else color,
                         ls="none", label=f"{label}: RK4 {curve.split('_')[1]}" if ax is ax_a else None)
         for curve in sorted(set(frame["curve"]) - {"sweep_up", "sweep_down"}):
             f = frame[frame["curve"] == curve]
             for b in sorted(set(f["branch"])):
-                fb = f[f["branch"] == b].sort_values("omega")
+                fb = f[f["branch"] == b].sort_values("forcing_frequency")
                 for stable, style in ((True, "-"), (False, ":")):
                     g = fb[fb["stable"] == stable]
                     name = "one-term HBM" if curve == "hbm_one_term" else f"HBM {curve[4:]}"
                     lab = f"{label}: {name} {'stable' if stable else 'unstable'}" if b == 0 or not stable else None
                     for ax, col in ((ax_a, "amplitude"), (ax_p, "phase")):
-                        x, y = broken(g["omega"].to_numpy(), g[col].to_numpy())
+                        x, y = broken(g["forcing_frequency"].to_numpy(), g[col].to_numpy())
                         ax.plot(x, y, style, color=color, lw=1.0, alpha=0.8 if curve == "hbm_one_term" else 0.5,
                                 label=lab if ax is ax_a and len(g) else None)
         jumps = [row.get("jump_frequency_up"), row.get("jump_frequency_down")]
@@ -167,9 +167,10 @@ def plot_basin_map(stored: StoredStudy) -> list[Path]:
         colors = ["black", "0.6"] + [f"C{k % 10}" for k in range(n)]
         fig, ax = plt.subplots(figsize=(6.5, 5.2), constrained_layout=True)
         ax.pcolormesh(th, om, labels + 2, cmap=ListedColormap(colors), vmin=-0.5, vmax=n + 1.5, shading="nearest")
-        periods = str(row["attractor_periods"]).split(",")
-        for k in range(n):
-            ax.plot([], [], "s", color=colors[k + 2], label=f"attractor {k} (period {periods[k]})")
+        periods, shares = list(row["attractor_periods"]), list(row["attractor_shares"])
+        for k in range(min(n, len(periods))):
+            ax.plot([], [], "s", color=colors[k + 2],
+                    label=f"attractor {k} (period {periods[k]}, {100 * shares[k]:.0f} % of the grid)")
         ax.plot([], [], "s", color="0.6", label="not periodic")
         ax.plot([], [], "s", color="black", label="escaped")
         ax.set_xlabel("initial theta [rad]")

@@ -21,7 +21,7 @@ number or bool column is read through the vocabulary: ``period`` as the period f
 (NaN or 0: not periodic, up to the row's ``max_period`` when the kind writes one; the
 row's ``chaotic``, when its Lyapunov estimate converged, contradicts a periodic claim),
 ``chaotic`` as a bool or, for a number such as a Lyapunov exponent, "positive", and
-``jump`` as a bool or, for a number such as ``jump_up_frequency``, "finite" (a jump
+``jump`` as a bool or, for a number such as ``jump_frequency_up``, "finite" (a jump
 frequency exists). An expected bool or number must equal the column's value, and a word
 naming a bool column ("hardening" for the column ``hardening``; "not hardening") stands
 for True (False).

@@ -147,7 +147,7 @@ def _evidence(words: WordClaim, value: Any, row: Mapping[str, Any]) -> Evidence 
         return None
     kind = words.kind
     if kind in (ClaimKind.JUMP, ClaimKind.NO_JUMP):
-        if value is None:  # e.g. jump_up_frequency NaN: no jump found
+        if value is None:  # e.g. jump_frequency_up NaN: no jump found
             return Evidence(jump=False)
         return Evidence(jump=bool(value) if isinstance(value, bool) else math.isfinite(float(value)))
     if kind in (ClaimKind.CHAOTIC, ClaimKind.NOT_CHAOTIC):

@@ -44,7 +44,7 @@ from ..execution.records import VOLATILE_COLUMNS
 from ..paths import DIFF_ATOL, DIFF_RTOL, DIFF_XTOL
 from ..reference.verdicts_file import VERDICTS_NAME, StudyVerdicts
 from ..store import STUDY_COLUMN, StoreError, StudyStore
-from .encodings import align_encodings
+from .encodings import align_encodings, align_names
 from ..wording import counted, with_unit
 
 # wall time, reuse flag, case key: they change without the results changing; the study column repeats the
@@ -272,6 +272,7 @@ def diff_study(result_dir: Path, baseline_dir: Path, tolerances: DiffTolerances 
                                               extra and f"cases not in the baseline: {extra}"]))
         return out
     frames = tolerances.frames()
+    m_theirs, u_theirs = align_names(m_ours, m_theirs, u_theirs)
     m_ours, m_theirs, units_ours = align_encodings(_by_case(m_ours), _by_case(m_theirs), u_ours, u_theirs)
     out.manifest = compare_frames(m_ours, m_theirs, x=None, tolerances=frames,
                                   ignore=_ignored(m_ours, m_theirs), result_units=units_ours,
@@ -290,6 +291,7 @@ def diff_study(result_dir: Path, baseline_dir: Path, tolerances: DiffTolerances 
         except StoreError as exc:
             out.case_problems[case] = str(exc)
             continue
+        f_theirs, cu_theirs = align_names(f_ours, f_theirs, cu_theirs)
         out.cases[case] = compare_frames(f_ours, f_theirs, x="time", tolerances=frames,
                                          ignore=_ignored(f_ours, f_theirs), result_units=cu_ours,
                                          baseline_units=cu_theirs)

@@ -42,9 +42,11 @@ def esc(value: Any) -> str:
 
 
 def number(value: Any, digits: int = 4) -> str:
-    """A number for a table cell ("" for missing or NaN)."""
+    """A number for a table cell ("" for missing or NaN); a list column's cell (``attractor_shares``) item by item."""
     if value is None:
         return ""
+    if isinstance(value, (list, tuple)) or getattr(value, "ndim", 0) == 1:
+        return ", ".join(number(v, digits) for v in list(value))
     if isinstance(value, float):
         return "" if math.isnan(value) else f"{value:.{digits}g}"
     return str(value)
