@@ -10,8 +10,10 @@ The ETA is the mean wall time of the cases run so far times the cases still to r
 (reused cases cost nothing and are not counted as run). Cases of different studies cost
 different times, so it is an estimate that improves as the run goes on.
 
-Batchable kinds report their cases as each chunk of batches comes back from a worker
-(``runner.execution.chunks``), so such a study advances in steps, not case by case.
+Batchable kinds compute a batch of cases in one call (``runner.execution.worker.BATCH``
+cases), so such a study advances batch by batch: a worker hands each batch's records back
+as soon as its files are written (``local_pool``: through a queue, while the rest of its
+chunk runs), not when its whole chunk is done. On Dask a chunk still comes back whole.
 
 ``begin_run`` (``cjoint run``) states the run's studies; ``study_progress`` wraps one
 study's execution; ``finished_line`` is the summary line with the run's position. Without

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from typing import Iterator
+from typing import Any, Iterator
 
 from .records import CaseRecord
 from .tasks import CaseTask
-from .worker import failed_record, run_chunk, run_task
+from .worker import failed_record, report_batches, run_batches, run_chunk, run_task
 
 STOP_GRACE_S = 2.0  # a worker told to stop that is still alive after this is killed
+POLL_S = 0.2  # how often the parent looks for finished batches while chunks run
 
 
 def forkserver_context():
@@ -79,8 +80,34 @@ def _wait_until_ready(ctx) -> None:
     _READY.add(pid)
 
 
-def _pool(workers: int) -> ProcessPoolExecutor:
-    return ProcessPoolExecutor(max_workers=workers, mp_context=forkserver_context())
+def _pool(workers: int, batches: Any = None) -> ProcessPoolExecutor:
+    """A pool of forkserver workers; with ``batches`` (a queue of the same context) each worker sends
+    the records of every batch it finishes through it (``worker.report_batches``)."""
+    ctx = forkserver_context()
+    if batches is None:
+        return ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+    return ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=report_batches,
+                               initargs=(batches,))
+
+
+class _Delivered:
+    """Records handed to the caller once each: from the batch queue as batches finish, or from a chunk's
+    result when it comes back first (a chunk's result holds every record its batches sent)."""
+
+    def __init__(self, batches: Any) -> None:
+        self.batches, self.cases = batches, set()
+
+    def new(self, records: list[CaseRecord]) -> list[CaseRecord]:
+        fresh = [r for r in records if r.case not in self.cases]
+        self.cases.update(r.case for r in fresh)
+        return fresh
+
+    def drain(self) -> list[CaseRecord]:
+        """Every batch already in the queue, without waiting for more."""
+        out: list[CaseRecord] = []
+        while not self.batches.empty():
+            out.extend(self.new(self.batches.get()))
+        return out
 
 
 def stop_pool(pool: ProcessPoolExecutor) -> None:
@@ -108,36 +135,51 @@ def stop_pool(pool: ProcessPoolExecutor) -> None:
 def run_local(chunks: list[list[CaseTask]], workers: int) -> Iterator[CaseRecord]:
     """Worker processes; a worker that dies (segfault, abort) fails only its own case.
 
+    Records come back batch by batch as the workers finish them (a chunk holds several
+    batches of a batchable kind), so the caller's progress follows batches.
     A dying worker breaks the whole pool, and the pool cannot say which task killed it,
     so every case that was still pending is retried alone in a fresh process: the one
-    that dies again is recorded as failed, the others complete. On Ctrl-C (or when the
-    caller stops reading) the workers are stopped at once (``stop_pool``).
+    that dies again is recorded as failed, the others complete (cases of batches that had
+    come back are done and kept). On Ctrl-C (or when the caller stops reading) the workers
+    are stopped at once (``stop_pool``).
     """
     if workers <= 1 or len(chunks) <= 1:
         for chunk in chunks:
-            yield from run_chunk(chunk)
+            for batch in run_batches(chunk):
+                yield from batch
         return
     from ..interrupts import deferring_interrupts
 
     suspects: list[CaseTask] = []
-    pool = _pool(min(workers, len(chunks)))
+    # a SimpleQueue: a worker writes each batch before it starts the next (no feeder thread that a crash in
+    # the next batch could cut off mid-message)
+    delivered = _Delivered(forkserver_context().SimpleQueue())
+    pool = _pool(min(workers, len(chunks)), delivered.batches)
     try:
         with deferring_interrupts():  # submitting starts the workers: none may start unknown to the pool
             pending = {pool.submit(run_chunk, c): c for c in chunks}
-        while pending:
-            done, _ = wait(pending, return_when=FIRST_COMPLETED)
+        crashed = False  # after a crash the queue is read no more: the pool's other workers are being killed,
+        while pending:   # one of them perhaps mid-write, and its cases not yet delivered are retried alone
+            done, _ = wait(pending, timeout=POLL_S, return_when=FIRST_COMPLETED)
+            crashed = crashed or any(isinstance(f.exception(), BrokenProcessPool) for f in done)
+            if not crashed:
+                yield from delivered.drain()
             for fut in done:
                 chunk = pending.pop(fut)
                 try:
                     records = fut.result()
                 except BrokenProcessPool:
-                    suspects.extend(chunk)
+                    suspects.extend(t for t in chunk if t.index not in delivered.cases)
                     continue
-                yield from records
+                yield from delivered.new(records)
         pool.shutdown(wait=True)
+        if not crashed:
+            yield from delivered.drain()
     except BaseException:  # KeyboardInterrupt, or GeneratorExit when the caller stops
         stop_pool(pool)
         raise
+    finally:
+        delivered.batches.close()
     for task in sorted(suspects, key=lambda t: t.index):
         alone = _pool(1)
         try:

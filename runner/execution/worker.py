@@ -9,7 +9,7 @@ from __future__ import annotations
 import time
 import traceback
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 from ..backends.base import CaseTimeout, DivergenceError, time_limit
 from ..store import StudyStore
@@ -30,12 +30,31 @@ def run_chunk(tasks: list[CaseTask]) -> list[CaseRecord]:
 
     The chunk is the unit of scheduling (large, so the scheduler handles few tasks); the batch
     is the unit of computing (small, so a worker's memory and cache footprint stay bounded):
-    measured per case, batches of 250 cost ~20 % more than batches of 8-64.
+    measured per case, batches of 250 cost ~20 % more than batches of 8-64. In a local pool
+    worker each batch's records are also sent to the parent as soon as the batch is done
+    (``report_batches``), so progress follows batches, not chunks.
     """
     records: list[CaseRecord] = []
-    for start in range(0, len(tasks), BATCH):
-        records.extend(_run_batch(tasks[start:start + BATCH]))
+    for batch in run_batches(tasks):
+        records.extend(batch)
+        if _batch_queue is not None:
+            _batch_queue.put(batch)
     return records
+
+
+def run_batches(tasks: list[CaseTask]) -> Iterator[list[CaseRecord]]:
+    """A chunk's records, batch by batch, each list as soon as its batch's files are written."""
+    for start in range(0, len(tasks), BATCH):
+        yield _run_batch(tasks[start:start + BATCH])
+
+
+_batch_queue: Any = None  # the local pool's queue of finished batches, in its workers (``report_batches``)
+
+
+def report_batches(queue: Any) -> None:
+    """Pool worker initializer: send each finished batch's records to the parent through ``queue``."""
+    global _batch_queue
+    _batch_queue = queue
 
 
 def _run_batch(tasks: list[CaseTask]) -> list[CaseRecord]:
