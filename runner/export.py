@@ -73,6 +73,8 @@ def _write(frame: pd.DataFrame, out: Path, relative: Path, fmt: str) -> Path:
     path = _inside(out, out / relative)
     if fmt == "csv":
         units = frame.attrs.get("units", {})
+        lists = [c for c in frame.columns if frame[c].map(lambda v: getattr(v, "ndim", 0) == 1).any()]
+        frame = frame.assign(**{c: frame[c].map(_json_list) for c in lists})  # "[0.948, 0.052]", every digit
         table = frame.rename(columns={c: header(c, units.get(c)) for c in frame.columns})
         data = table.to_csv(index=False, lineterminator="\n").encode()
     else:
@@ -86,6 +88,12 @@ def _records(frame: pd.DataFrame) -> list[dict]:
     rows = frame.astype(object).where(frame.notna(), None).to_dict(orient="records")
     return [{k: (None if isinstance(v, float) and math.isnan(v) else _plain(v)) for k, v in row.items()}
             for row in rows]
+
+
+def _json_list(value):
+    """A list column's cell as JSON ("[3, 1]"), which csv readers leave as text and json.loads reads back
+    exactly (numpy's own text of an array rounds to 8 digits)."""
+    return json.dumps(_plain(value)) if getattr(value, "ndim", 0) == 1 else value
 
 
 def _plain(value):

@@ -250,3 +250,14 @@ def test_units_json_beside_every_manifest(study):
         schema = pq.read_schema(path)
         metadata = {f.name: f.metadata[b"unit"].decode() for f in schema if f.metadata and b"unit" in f.metadata}
         assert {k: v for k, v in stated.items() if k in schema.names} == metadata
+
+
+def test_basin_map_lists_survive_the_csv_export(basins, tmp_path):
+    """In CSV a list cell is JSON text ("[1, 1]") with every digit, which json.loads reads back exactly."""
+    from runner.export import export_study
+
+    export_study(basins, "csv", tmp_path / "csv")
+    row = pd.read_csv(tmp_path / "csv" / "cases.csv").iloc[0]
+    table = pq.read_table(basins / "cases.parquet")
+    for name in ("attractor_periods", "attractor_shares"):
+        assert json.loads(row[name]) == table.column(name).to_pylist()[0], name
