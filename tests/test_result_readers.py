@@ -261,3 +261,13 @@ def test_basin_map_lists_survive_the_csv_export(basins, tmp_path):
     table = pq.read_table(basins / "cases.parquet")
     for name in ("attractor_periods", "attractor_shares"):
         assert json.loads(row[name]) == table.column(name).to_pylist()[0], name
+
+
+def test_the_report_shows_a_list_cell_item_by_item(basins):
+    from runner.report.html import number
+    from runner.report.study_report import write_study_report
+
+    shares = pq.read_table(basins / "cases.parquet").column("attractor_shares").to_pylist()[0]
+    assert number(np.array(shares)) == ", ".join(f"{s:.4g}" for s in shares)
+    write_study_report(basins)
+    assert f"<td>{number(np.array(shares))}</td>" in (basins / "report.html").read_text()

@@ -138,7 +138,8 @@ def test_console_script_runs_and_help_works(write_study, tmp_path):
 
 
 def test_manifest_fixed_columns_are_the_committed_format():
-    """CaseRecord's fixed columns are the ones (and the order) every committed baseline manifest starts with."""
+    """CaseRecord's fixed columns are the ones (and the order) every committed baseline manifest starts with,
+    after the ``study`` column the store puts first."""
     from pathlib import Path
 
     from runner.execution.records import MANIFEST_COLUMNS, VOLATILE_COLUMNS
@@ -149,4 +150,4 @@ def test_manifest_fixed_columns_are_the_committed_format():
     manifests = sorted((Path(__file__).resolve().parent.parent / "results" / "baseline").glob("*/cases.parquet"))
     assert manifests
     for path in manifests:
-        assert pq.read_schema(path).names[:len(fixed)] == fixed, path
+        assert pq.read_schema(path).names[:len(fixed) + 1] == ["study", *fixed], path
