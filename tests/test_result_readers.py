@@ -4,8 +4,10 @@ Each reader must see every column of a fresh run's manifest and case files with 
 values as pyarrow (the writer), and duckdb's SQL over a case file must reproduce the
 derived scalar the manifest states. The committed baseline is checked for what issue 16
 asks of the files (no null-typed columns, no structures encoded as strings, a name means
-one quantity): the store now writes typed, unencoded columns; the committed baseline still
-holds the older encodings, which ``cjoint diff`` accepts (runner/regression/encodings.py).
+one quantity): the store writes typed, unencoded columns, and the committed baseline, refreshed
+since, holds them too; an older baseline with the older encodings and names still diffs
+(runner/regression/encodings.py, tests/test_diff_renames.py). basin_map's list scalars are read
+by all three readers, the CSV export and the report.
 """
 
 from __future__ import annotations
