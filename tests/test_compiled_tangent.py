@@ -145,7 +145,7 @@ def test_floquet_exponent_equals_the_numpy_one():
     j = tau1(5.5, np.array([2.1, 2.1]))
     y0 = ct.stroboscopic(j, np.array([1.8, 0.0]), 300, 128, threads=1).state
     periods = np.array([1, 3])
-    want = floquet_exponent(j, y0, periods, 128).exponent
+    want = floquet_exponent(j, y0, periods, 128, kernels=False).exponent
     got = ct.floquet_exponent(j, ct.monodromy(j, y0, periods, 128, threads=1), periods)
     np.testing.assert_allclose(got, want, rtol=1e-9)
 
@@ -202,7 +202,7 @@ def test_lyapunov_equals_numpy_benettin_step_for_step():
                       1.8356288902]), np.array([1.0, 2.5743876963, 2.5743876963])),
                       forcing=Harmonic(np.array([7.5, 26.0, 9.0]), np.array([1.0, 1.0, 1.5])))
     y0 = ct.stroboscopic(j, np.array([[1.0, 0.8, 1.8], [0.0, 0.0, 0.0]]), 100, 128, threads=1).state
-    want = largest_lyapunov(j, y0, transient_periods=0, periods=20, steps_per_period=128)
+    want = largest_lyapunov(j, y0, transient_periods=0, periods=20, steps_per_period=128, kernels=False)
     got = ct.lyapunov(j, y0, 20, 128, threads=1)
     np.testing.assert_allclose(got.running, want.running, rtol=1e-7, atol=1e-9)
     np.testing.assert_allclose(got.state, want.final_state, rtol=1e-5)
@@ -233,7 +233,7 @@ def test_long_chaotic_runs_agree_with_numpy_within_their_statistical_spread():
     both = PendulumJoint(1.0, np.array([0.05, 0.0295]), PolynomialTorque(np.array([0.0, 1.8356288902]),
                          np.array([1.0, 2.5743876963])), forcing=Harmonic(np.array([7.5, 26.0]), 1.0))
     want = largest_lyapunov(both, np.array([1.0, 0.0]), transient_periods=100, periods=600,
-                            steps_per_period=128).exponent
+                            steps_per_period=128, kernels=False).exponent
     starts = np.array([np.linspace(0.5, 1.5, 64), np.zeros(64)])
     for k, j in enumerate((UEDA, tau1(26.0, 1.0))):
         ensemble = ct.lyapunov(j, starts, 600, 128, transient_periods=100).exponent

@@ -37,14 +37,7 @@ import numpy as np
 from . import compiled
 from .forcing import Harmonic
 from .systems import PendulumJoint
-from .tangent_kernels import (
-    lyapunov_parallel,
-    lyapunov_serial,
-    monodromy_parallel,
-    monodromy_serial,
-    strobe_parallel,
-    strobe_serial,
-)
+from .tangent_kernels import kernel as _kernel
 from .tangent_math import (
     coefficients,
     forcing_table,
@@ -154,10 +147,10 @@ def stroboscopic(joint: PendulumJoint, y0: np.ndarray, periods: int, steps_per_p
     if numba is None:
         _numpy_strobe(b, periods, extent_from, points, lo, hi)
     else:
-        kernel = strobe_parallel if _parallel(b, threads) else strobe_serial
+        kernel = _kernel("strobe", b.law, b.grav, _parallel(b, threads))
         for start, stop in _blocks(b, periods):
             chunk = np.empty((n, stop - start, 2))
-            kernel(b.law, b.grav, b.q, b.y, b.tab, b.spp, b.h, stop - start, int(extent_from) - start, chunk, lo, hi)
+            kernel(b.q, b.y, b.tab, b.spp, b.h, stop - start, int(extent_from) - start, chunk, lo, hi)
             points[:, start + 1: stop + 1] = chunk
             if check is not None:
                 check(stop)
@@ -188,6 +181,7 @@ def lyapunov(joint: PendulumJoint, y0: np.ndarray, periods: int, steps_per_perio
              check: Callable[[int], None] | None = None) -> TangentLyapunov:
     """Benettin's estimate: after ``transient_periods`` of the state alone, the state and one tangent
     vector (default (1, 0), normalised) for ``periods`` periods, renormalised after each.
+    ``check(periods_done)`` runs between kernel calls, of the transient and then of the run.
 
     With record_every = 1 ``running`` is the numpy ``largest_lyapunov``'s running estimate,
     from which its convergence judgement follows; a larger value bounds the record's size for
@@ -197,7 +191,7 @@ def lyapunov(joint: PendulumJoint, y0: np.ndarray, periods: int, steps_per_perio
         raise ValueError("periods must be >= 1 and a multiple of record_every")
     if transient_periods:
         y0 = stroboscopic(joint, y0, transient_periods, steps_per_period, tau0, extent_from=transient_periods,
-                          threads=threads).state
+                          threads=threads, check=check).state
     b = _prepare(joint, y0, steps_per_period, tau0)
     n = b.q.shape[0]
     t0 = np.array([1.0, 0.0]) if tangent0 is None else np.asarray(tangent0, dtype=float)
@@ -210,10 +204,10 @@ def lyapunov(joint: PendulumJoint, y0: np.ndarray, periods: int, steps_per_perio
         logs = _numpy_lyapunov(b, tv, periods)
         records[:] = logs.reshape(n, -1, record_every).sum(axis=2)
     else:
-        kernel = lyapunov_parallel if _parallel(b, threads) else lyapunov_serial
+        kernel = _kernel("lyapunov", b.law, b.grav, _parallel(b, threads))
         for start, stop in _blocks(b, periods, record_every):
             logs = np.empty((n, stop - start))
-            kernel(b.law, b.grav, b.q, b.y, tv, b.tab, b.spp, b.h, stop - start, logs)
+            kernel(b.q, b.y, tv, b.tab, b.spp, b.h, stop - start, logs)
             records[:, start // record_every: stop // record_every] = logs.reshape(n, -1, record_every).sum(axis=2)
             if check is not None:
                 check(stop)
@@ -251,8 +245,7 @@ def monodromy(joint: PendulumJoint, y0: np.ndarray, periods: int | np.ndarray = 
     if numba is None:
         _numpy_monodromy(b, nper, mats)
     else:
-        kernel = monodromy_parallel if _parallel(b, threads) else monodromy_serial
-        kernel(b.law, b.grav, b.q, b.y, nper, b.tab, b.spp, b.h, mats)
+        _kernel("monodromy", b.law, b.grav, _parallel(b, threads))(b.q, b.y, nper, b.tab, b.spp, b.h, mats)
     return Monodromy(b.out(b.y), b.out(mats))
 
 

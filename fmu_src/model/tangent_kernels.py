@@ -1,4 +1,4 @@
-"""The numba kernels of ``compiled_tangent``: per case, per (law, gravity) pair, serial and parallel.
+"""The numba kernels of ``compiled_tangent``: per case, and batch entries per (law, gravity) pair built lazily.
 
 Each case kernel advances one case in place through whole forcing periods with the step
 functions of ``tangent_math``; the drivers in ``compiled_tangent`` pack the batch, call
@@ -80,96 +80,56 @@ def monodromy_case(law, grav, q, y, nper, tab, spp, h, mats, j):
     mats[j, 0, 0], mats[j, 0, 1], mats[j, 1, 0], mats[j, 1, 1] = x11, x12, x21, x22
 
 
-# One case with the law and gravity codes as constants: each (law, gravity) pair compiles its own
-# case kernel, in which the step functions lose the other branches and LLVM inlines them (with the
-# branches present a step is a function call and the kernel ran ~2x slower). Dispatching here, not
-# with numba.literally at the Python entry, keeps a call's overhead at microseconds (literally
-# re-types every call from Python: ~30 ms each, which shooting would pay per Newton iteration).
+# Entry kernels: one per (kind, law, gravity, serial/parallel), built in Python on first use. The law and
+# gravity codes are closure constants, so numba compiles the case kernel for that one pair with the other
+# branches removed (with the branches present a step is a function call, ~2x slower) and LLVM inlines it.
+# A kernel that dispatched on the codes inside compiled code would compile all six pairs on its first call
+# (121 s for monodromy on a cold cache at load 10); here a study pays only for the pairs it uses. The disk
+# cache keys a closure by its cell contents, so each pair has its own cache entry. Choosing in Python costs
+# a dictionary look-up (numba.literally at the entry would re-type every call: ~30 ms each, which shooting
+# would pay per Newton iteration).
 
-@_jit()
-def strobe_one(law, grav, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j):
-    if law == 0:
-        if grav == 0:
-            strobe_case(0, 0, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-        elif grav == 1:
-            strobe_case(0, 1, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-        else:
-            strobe_case(0, 2, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-    elif grav == 0:
-        strobe_case(1, 0, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-    elif grav == 1:
-        strobe_case(1, 1, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
-    else:
-        strobe_case(1, 2, q, y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+def _strobe_kernel(law: int, grav: int, parallel: bool):
+    loop = prange if parallel else range
+
+    def kernel(q, y, tab, spp, h, nper, extent_from, points, lo, hi):
+        for j in loop(q.shape[0]):
+            strobe_case(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+
+    return _jit(parallel=parallel)(kernel)
 
 
-@_jit()
-def lyapunov_one(law, grav, q, y, tv, tab, spp, h, nper, logs, j):
-    if law == 0:
-        if grav == 0:
-            lyapunov_case(0, 0, q, y, tv, tab, spp, h, nper, logs, j)
-        elif grav == 1:
-            lyapunov_case(0, 1, q, y, tv, tab, spp, h, nper, logs, j)
-        else:
-            lyapunov_case(0, 2, q, y, tv, tab, spp, h, nper, logs, j)
-    elif grav == 0:
-        lyapunov_case(1, 0, q, y, tv, tab, spp, h, nper, logs, j)
-    elif grav == 1:
-        lyapunov_case(1, 1, q, y, tv, tab, spp, h, nper, logs, j)
-    else:
-        lyapunov_case(1, 2, q, y, tv, tab, spp, h, nper, logs, j)
+def _lyapunov_kernel(law: int, grav: int, parallel: bool):
+    loop = prange if parallel else range
+
+    def kernel(q, y, tv, tab, spp, h, nper, logs):
+        for j in loop(q.shape[0]):
+            lyapunov_case(law, grav, q[j], y, tv, tab, spp, h, nper, logs, j)
+
+    return _jit(parallel=parallel)(kernel)
 
 
-@_jit()
-def monodromy_one(law, grav, q, y, nper, tab, spp, h, mats, j):
-    if law == 0:
-        if grav == 0:
-            monodromy_case(0, 0, q, y, nper, tab, spp, h, mats, j)
-        elif grav == 1:
-            monodromy_case(0, 1, q, y, nper, tab, spp, h, mats, j)
-        else:
-            monodromy_case(0, 2, q, y, nper, tab, spp, h, mats, j)
-    elif grav == 0:
-        monodromy_case(1, 0, q, y, nper, tab, spp, h, mats, j)
-    elif grav == 1:
-        monodromy_case(1, 1, q, y, nper, tab, spp, h, mats, j)
-    else:
-        monodromy_case(1, 2, q, y, nper, tab, spp, h, mats, j)
+def _monodromy_kernel(law: int, grav: int, parallel: bool):
+    loop = prange if parallel else range
+
+    def kernel(q, y, nper, tab, spp, h, mats):
+        for j in loop(q.shape[0]):
+            monodromy_case(law, grav, q[j], y, nper, tab, spp, h, mats, j)
+
+    return _jit(parallel=parallel)(kernel)
 
 
-# Case loops, serial and parallel (worker processes use the serial ones and never compile the others).
-
-@_jit()
-def strobe_serial(law, grav, q, y, tab, spp, h, nper, extent_from, points, lo, hi):
-    for j in range(q.shape[0]):
-        strobe_one(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+_MAKERS = {"strobe": _strobe_kernel, "lyapunov": _lyapunov_kernel, "monodromy": _monodromy_kernel}
+_KERNELS: dict[tuple[str, int, int, bool], object] = {}
 
 
-@_jit(parallel=True)
-def strobe_parallel(law, grav, q, y, tab, spp, h, nper, extent_from, points, lo, hi):
-    for j in prange(q.shape[0]):
-        strobe_one(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+def kernel(kind: str, law: int, grav: int, parallel: bool):
+    """The batch kernel of ``kind`` ("strobe", "lyapunov", "monodromy") for one law and gravity code.
 
-
-@_jit()
-def lyapunov_serial(law, grav, q, y, tv, tab, spp, h, nper, logs):
-    for j in range(q.shape[0]):
-        lyapunov_one(law, grav, q[j], y, tv, tab, spp, h, nper, logs, j)
-
-
-@_jit(parallel=True)
-def lyapunov_parallel(law, grav, q, y, tv, tab, spp, h, nper, logs):
-    for j in prange(q.shape[0]):
-        lyapunov_one(law, grav, q[j], y, tv, tab, spp, h, nper, logs, j)
-
-
-@_jit()
-def monodromy_serial(law, grav, q, y, nper, tab, spp, h, mats):
-    for j in range(q.shape[0]):
-        monodromy_one(law, grav, q[j], y, nper, tab, spp, h, mats, j)
-
-
-@_jit(parallel=True)
-def monodromy_parallel(law, grav, q, y, nper, tab, spp, h, mats):
-    for j in prange(q.shape[0]):
-        monodromy_one(law, grav, q[j], y, nper, tab, spp, h, mats, j)
+    Compiled (or loaded from numba's disk cache) on its first call in a process; worker
+    processes run serial and never compile the parallel ones.
+    """
+    key = (kind, int(law), int(grav), bool(parallel))
+    if key not in _KERNELS:
+        _KERNELS[key] = _MAKERS[kind](*key[1:])
+    return _KERNELS[key]

@@ -82,8 +82,9 @@ def forced_scalars(run: ForcedRun, lane: int, forcing_phase: float, spec: Forced
     """Manifest scalars of case ``lane`` (flat index) of a ForcedRun, each with its unit."""
     w = run.window
     omega, y = lane_omega(run, lane), lane_states(w.y, lane)
-    m = measure_trajectory(PhaseTrajectory(w.tau, omega, y), run.steps_per_period, forcing_phase)
     per = run.periods[lane]
+    closes = per.period is not None and ((len(w.tau) - 1) // run.steps_per_period) % per.period == 0
+    m = measure_trajectory(PhaseTrajectory(w.tau, omega, y), run.steps_per_period, forcing_phase, periodic=closes)
     lyap = run.lyapunov
     idx = (np.unravel_index(lane, np.shape(lyap.exponent)) if lyap is not None and np.ndim(lyap.exponent) else ())
     s = Scalars()

@@ -15,21 +15,32 @@ from .phase_integration import TWO_PI, PhaseTrajectory
 from .poincare import settle_index
 
 
-def half_peak_to_peak(x: np.ndarray) -> np.ndarray:
+def half_peak_to_peak(x: np.ndarray, periodic: bool = False) -> np.ndarray:
     """(max - min) / 2 along axis 0, extremes refined by a parabola through the top three samples.
 
     Sampling a smooth periodic signal at n points per period misses the true peak by
-    O(1/n^2); the parabola brings that to O(1/n^4).
+    O(1/n^2); the parabola brings that to O(1/n^4). With ``periodic``, x[:-1] spans whole
+    periods of a periodic signal and x[-1] closes the last one (the samples integrate_periods
+    gives): the window is then a circle, so an extreme at (or tied across) its ends is refined
+    with its neighbours on the other side, and the result does not depend on where the
+    window starts. Without it, an extreme at an end is taken as sampled.
     """
-    return 0.5 * (_refined_extreme(x) + _refined_extreme(-x))
+    return 0.5 * (_refined_extreme(x, periodic) + _refined_extreme(-x, periodic))
 
 
-def _refined_extreme(x: np.ndarray) -> np.ndarray:
-    n = x.shape[0]
-    i = np.clip(np.argmax(x, axis=0), 1, n - 2)
-    xm = np.take_along_axis(x, (i - 1)[None], 0)[0]
+def _refined_extreme(x: np.ndarray, periodic: bool = False) -> np.ndarray:
+    if periodic:
+        x = x[:-1]  # the closing sample repeats x[0] one period on
+        n = x.shape[0]
+        i = np.argmax(x, axis=0)
+        im, ip = (i - 1) % n, (i + 1) % n
+    else:
+        n = x.shape[0]
+        i = np.clip(np.argmax(x, axis=0), 1, n - 2)
+        im, ip = i - 1, i + 1
+    xm = np.take_along_axis(x, im[None], 0)[0]
     x0 = np.take_along_axis(x, i[None], 0)[0]
-    xp = np.take_along_axis(x, (i + 1)[None], 0)[0]
+    xp = np.take_along_axis(x, ip[None], 0)[0]
     denom = xm - 2.0 * x0 + xp
     with np.errstate(invalid="ignore", divide="ignore"):
         peak = np.where(denom < 0, x0 - 0.125 * (xp - xm) ** 2 / denom, x0)
@@ -97,18 +108,25 @@ def steady_state(t: np.ndarray, theta: np.ndarray, theta_dot: np.ndarray, period
     seg = y[skip * spp: n_per * spp]
     tau = TWO_PI * np.arange(seg.shape[0]) / spp
     amp1, ph = first_harmonic(tau, seg[:, 0], forcing_phase)
-    return SteadyState(amplitude=half_peak_to_peak(y[skip * spp: n_per * spp + 1, 0]), first_harmonic=amp1,
+    return SteadyState(amplitude=half_peak_to_peak(y[skip * spp: n_per * spp + 1, 0], periodic=True), first_harmonic=amp1,
                        phase=ph, mean=np.mean(seg[:, 0], axis=0), strobe=strobe[skip:],
                        transient_periods=skip, settled=settled, n_periods=n_per - skip)
 
 
-def measure_trajectory(traj: PhaseTrajectory, steps_per_period: int, forcing_phase: float = 0.0) -> SteadyState:
-    """Steady-state measures of a whole PhaseTrajectory from ``integrate_periods`` (already settled)."""
+def measure_trajectory(traj: PhaseTrajectory, steps_per_period: int, forcing_phase: float = 0.0,
+                       periodic: bool = True) -> SteadyState:
+    """Steady-state measures of a whole PhaseTrajectory from ``integrate_periods`` (already settled).
+
+    ``periodic``: the trajectory repeats over its whole periods (a settled orbit of p periods
+    over a multiple of p), so its amplitude is measured on the circle (``half_peak_to_peak``);
+    False for a window that does not close on itself (chaotic, or not a multiple of p).
+    """
     y = traj.y
     n_per = (y.shape[0] - 1) // steps_per_period
     seg = y[: n_per * steps_per_period]
     tau = traj.tau[: n_per * steps_per_period] - traj.tau[0]
     amp1, ph = first_harmonic(tau, seg[:, 0], forcing_phase)
-    return SteadyState(amplitude=half_peak_to_peak(y[:, 0]), first_harmonic=amp1, phase=ph,
+    whole = periodic and y.shape[0] == n_per * steps_per_period + 1  # whole periods and the sample closing them
+    return SteadyState(amplitude=half_peak_to_peak(y[:, 0], periodic=whole), first_harmonic=amp1, phase=ph,
                        mean=np.mean(seg[:, 0], axis=0), strobe=y[::steps_per_period], transient_periods=0,
                        settled=True, n_periods=n_per)

@@ -52,6 +52,25 @@ def rk4_phase_steps(rhs: Callable[[float, np.ndarray], np.ndarray], z: np.ndarra
     return z
 
 
+def use_kernels(joint: PendulumJoint, kernels: bool | None = None) -> bool:
+    """Whether the tangent dynamics of ``joint`` (shooting, Floquet, Lyapunov) run on the compiled kernels.
+
+    None (the default) takes them wherever they cover the joint, as ``integrate_periods`` does for
+    the state: the analysis layer integrates such a joint with compiled kernels anyway, so numba
+    is loaded and a tangent kernel adds only its own load (~0.1 s from the disk cache, one
+    (law, gravity) pair at a time), while the numpy variational RK4 costs ~0.25 ms a step; and
+    the choice depends on the joint alone, never on the batch or on a call's size (a sweep's
+    Newton iterations are small calls that add up), so a case takes one path in any batch.
+    True insists (ValueError where not covered); False keeps numpy (references, benchmarks).
+    """
+    if kernels is None:
+        return compiled.supports(joint)
+    if kernels and not compiled.supports(joint):
+        raise ValueError(f"no compiled tangent kernel for {type(joint).__name__} with "
+                         f"{type(getattr(joint, 'torque', None)).__name__}")
+    return bool(kernels)
+
+
 @dataclass(frozen=True)
 class PhaseTrajectory:
     """Samples y[k] (shape (n, n_state, *batch)) at forcing phases tau[k]; t = tau / omega."""

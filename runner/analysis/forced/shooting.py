@@ -7,11 +7,14 @@ integration), closed to SHOOT_TOL (quadratic convergence tells a fixed point fro
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
-from fmu_src.model import PendulumJoint
+from fmu_src.model import PendulumJoint, compiled_tangent
 
-from .phase_integration import TWO_PI, phase_time_rhs, rk4_phase_steps
+from ...backends.base import check_deadline
+from .phase_integration import TWO_PI, phase_time_rhs, rk4_phase_steps, use_kernels
 from .poincare import scaled_strobe
 from .variational import monodromy_rhs
 
@@ -22,27 +25,24 @@ SHOOT_TOL = 1e-8
 
 
 def shoot_orbit(joint: PendulumJoint, state: np.ndarray, omega: np.ndarray, steps_per_period: int, tol: float,
-                scale: np.ndarray, max_iter: int = 6) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                scale: np.ndarray, max_iter: int = 6, kernels: bool | None = None
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Newton on the stroboscopic map P -> Phi(P) from ``state``: the period-1 orbit nearest it, per lane.
 
     Each iteration integrates one period of the joint with its fundamental matrix (the
     RK4 variational step is the exact Jacobian of the RK4 map, so Newton converges
     quadratically to the map's fixed point). Returns (P, converged, max |Floquet
     multiplier|); a lane converged when |Phi(P) - P| (scaled strobe norm) <= tol * scale.
+    ``kernels``: the compiled tangent kernels or the numpy variational RK4 (``period_map``).
     """
     p = np.array(state, dtype=float, copy=True)
     lanes = p.shape[1:]
-    rhs = phase_time_rhs(monodromy_rhs(joint), omega)
-    h = TWO_PI / steps_per_period
-    ones, zeros = np.ones((1,) + lanes), np.zeros((1,) + lanes)
+    advance = period_map(joint, omega, steps_per_period, kernels)
     converged = np.zeros(lanes, dtype=bool)
     mult = np.full(lanes, np.inf)
     for _ in range(max_iter):
-        z = np.concatenate([p, ones, zeros, zeros, ones])
-        z = rk4_phase_steps(rhs, z, steps_per_period, h)
-        f = z[:2] - p
-        m = np.stack([z[2:4], z[4:6]], axis=1)  # m[r, c] = X[r, c]: columns X e1, X e2
-        mats = np.moveaxis(m.reshape(2, 2, -1), -1, 0)
+        end, mats = advance(p)
+        f = end - p
         ok = np.all(np.isfinite(mats), axis=(1, 2))
         with np.errstate(invalid="ignore"):
             mult = np.where(ok, np.max(np.abs(np.linalg.eigvals(np.where(ok[:, None, None], mats, 0.0))), axis=1),
@@ -57,10 +57,37 @@ def shoot_orbit(joint: PendulumJoint, state: np.ndarray, omega: np.ndarray, step
     return p, converged, mult
 
 
+def period_map(joint: PendulumJoint, omega: np.ndarray, steps_per_period: int, kernels: bool | None = None
+               ) -> Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]:
+    """p (2, *lanes) -> (Phi(p) (2, *lanes), its Jacobian (n_lanes, 2, 2)) over one forcing period of RK4.
+
+    Compiled (``compiled_tangent.monodromy``) where the kernels cover the joint, else the numpy
+    variational RK4; the two implement one RK4 map and agree to rounding (``use_kernels``).
+    """
+    if use_kernels(joint, kernels):
+        def advance(p):
+            check_deadline(0.0, "forcing phase", "rad")  # the case's time limit, once per period
+            mono = compiled_tangent.monodromy(joint, p, 1, steps_per_period)
+            return mono.state.reshape(p.shape), np.moveaxis(mono.matrix.reshape(2, 2, -1), -1, 0)
+
+        return advance
+    rhs = phase_time_rhs(monodromy_rhs(joint), omega)
+    h = TWO_PI / steps_per_period
+
+    def advance(p):
+        lanes = p.shape[1:]
+        ones, zeros = np.ones((1,) + lanes), np.zeros((1,) + lanes)
+        z = rk4_phase_steps(rhs, np.concatenate([p, ones, zeros, zeros, ones]), steps_per_period, h)
+        m = np.stack([z[2:4], z[4:6]], axis=1)  # m[r, c] = X[r, c]: columns X e1, X e2
+        return z[:2], np.moveaxis(m.reshape(2, 2, -1), -1, 0)
+
+    return advance
+
+
 def shoot_step(case: PendulumJoint, state: np.ndarray, omega: np.ndarray, steps_per_period: int, size: np.ndarray,
-               closed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+               closed: np.ndarray, kernels: bool | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Replace each open lane's state by its Newton orbit where that is stable and within SHOOT_REACH of it."""
-    orbit, conv, mult = shoot_orbit(case, state, omega, steps_per_period, SHOOT_TOL, size)
+    orbit, conv, mult = shoot_orbit(case, state, omega, steps_per_period, SHOOT_TOL, size, kernels=kernels)
     reach = np.linalg.norm(scaled_strobe((orbit - state)[None], omega)[0], axis=0) / size
     take = ~closed & conv & (mult < 1.0) & (reach <= SHOOT_REACH)
     return np.where(take, orbit, state), closed | take
