@@ -136,6 +136,9 @@ def test_unsupported_systems_and_short_batches_stay_on_numpy():
     assert not use_compiled([other, other], 10**6)
     assert not use_compiled([pend, pend], 10)
     assert use_compiled([pend, pend], 10**6)
+    # the batch's total work decides, not its steps per case: 2,000 steps are numpy alone, compiled for 10^4 cases
+    assert not use_compiled([pend], 2_000)
+    assert use_compiled([pend] * 10_000, 2_000)
 
 
 def test_check_runs_between_blocks(monkeypatch):

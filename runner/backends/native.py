@@ -47,9 +47,10 @@ class NativeBackend:
 
     def simulate(self, system: System, initial: np.ndarray, grid: TimeGrid,
                  options: SolverOptions) -> Trajectory:
-        """One case. Fixed-step RK4 that the compiled kernels cover runs as a batch of one, so a case
-        takes the same path alone as in any batch (the same numbers whatever the chunking) and a
-        long run costs milliseconds, not the numpy loop's ~0.1 ms per step."""
+        """One case. Fixed-step RK4 that the compiled kernels cover and that is long enough to repay
+        their load (``use_compiled``) runs as a batch of one: a long run costs milliseconds, not the
+        numpy loop's ~0.1 ms per step. A short case alone takes numpy where its batch might take the
+        kernels; the two agree to rounding (unforced joints: ~1e-15, well inside cjoint diff's tolerance)."""
         t = grid.points()
         if options.method == "rk4" and use_compiled([system], rk4_steps(t, options.rk4_step(grid))):
             result = simulate_batch([system], [initial], grid, options, compiled=True)[0]
@@ -59,7 +60,16 @@ class NativeBackend:
         return trajectory_from_states(system, t, integrate_states(system, initial, t, options))
 
 
-COMPILED_MIN_STEPS = 10_000  # below this the numpy path (~0.3 ms/step) beats loading numba and its kernels (~2 s)
+# Cost model of the choice (numpy RK4 of PendulumJoint measured on this 2-core machine): the vectorised numpy
+# RK4 pays a fixed Python overhead per step plus a little per case in the batch; the compiled kernels cost
+# numba's import and their load from the disk cache once per process (~2 s; a worker forked from the
+# runner's forkserver has numba imported already), then ~0.1 us a case-step. So what decides is the numpy
+# time of the whole batch, steps x (overhead + cases x per case), not the steps per case: 2,000 steps are
+# ~0.2 s of numpy alone but ~8 s in a batch of 10,000 cases. The bar is the numpy time of one 10,000-step
+# case (~1 s), the earlier per-case threshold, between a one-off run (load ~2 s) and a worker's many batches.
+NUMPY_STEP_S = 1.0e-4  # numpy RK4 overhead per step, whatever the batch
+NUMPY_CASE_STEP_S = 4.0e-7  # and per case in it
+COMPILED_MIN_NUMPY_S = 1.0  # compiled when the numpy path would take at least this long
 
 
 def rk4_steps(t: np.ndarray, step: float) -> int:
@@ -67,13 +77,19 @@ def rk4_steps(t: np.ndarray, step: float) -> int:
     return int(np.ceil((t[-1] - t[0]) / step))
 
 
+def numpy_seconds(n_steps: int, n_cases: int) -> float:
+    """Estimated seconds of the numpy RK4 for a batch of ``n_cases`` over ``n_steps`` (cost model above)."""
+    return n_steps * (NUMPY_STEP_S + NUMPY_CASE_STEP_S * n_cases)
+
+
 def use_compiled(systems: list[System], n_steps: int) -> bool:
     """Whether the compiled kernels (fmu_src.model.compiled) run this batch: numba installed, every
-    system one they reproduce, and the batch long enough to repay loading numba. Decided by the
-    case's grid alone (not by what this process loaded before), so a case always takes one path."""
+    system one they reproduce, and the batch's numpy time (``numpy_seconds``: steps and cases
+    together, not steps per case) at least COMPILED_MIN_NUMPY_S. Decided by the batch alone, not by
+    what this process loaded before; the two paths agree to rounding (tests/test_compiled.py)."""
     import importlib.util
 
-    if n_steps < COMPILED_MIN_STEPS or importlib.util.find_spec("numba") is None:
+    if numpy_seconds(n_steps, len(systems)) < COMPILED_MIN_NUMPY_S or importlib.util.find_spec("numba") is None:
         return False
     from fmu_src.model import compiled
 

@@ -23,7 +23,8 @@ def half_peak_to_peak(x: np.ndarray, periodic: bool = False) -> np.ndarray:
     periods of a periodic signal and x[-1] closes the last one (the samples integrate_periods
     gives): the window is then a circle, so an extreme at (or tied across) its ends is refined
     with its neighbours on the other side, and the result does not depend on where the
-    window starts. Without it, an extreme at an end is taken as sampled.
+    window starts. Without it, an extreme at an end gets the parabola of the three samples next
+    to it, centred one sample in (no longer O(1/n^4), and it depends on which end a tie picks).
     """
     return 0.5 * (_refined_extreme(x, periodic) + _refined_extreme(-x, periodic))
 
