@@ -8,7 +8,7 @@ Methods, all in this process:
 - kernel: ``fmu_src.model.compiled_tangent.lyapunov`` (general: any law, gravity mode, batch);
 - hand loop: a minimal numba RK4 of the same state and tangent for this one equation (I = 1,
   the forcing cos(t) computed per stage, nothing general): the practical limit;
-- numpy: ``runner.analysis.lyapunov.largest_lyapunov`` (vectorised numpy variational RK4), timed
+- numpy: ``runner.analysis.lyapunov.largest_lyapunov(kernels=False)`` (vectorised numpy variational RK4), timed
   on a shortened run and extrapolated per step (printed as such).
 Then a batch of 64 starts: the kernel on 1 thread and on all threads against the hand loop run
 64 times. Interleaved rounds (A B A B ...); min and median per method; ratios of each.
@@ -110,7 +110,7 @@ def main() -> None:
                                  lambda: ct.lyapunov(UEDA, y0, PERIODS, SPP, threads=1),
                                  "hand loop (limit)": lambda: hand_loop(1.0, 0.0, PERIODS, SPP)})
     t_np = [timed(lambda: largest_lyapunov(UEDA, y0, transient_periods=0, periods=NUMPY_PERIODS,
-                                           steps_per_period=SPP))[0] for _ in range(2)]
+                                           steps_per_period=SPP, kernels=False))[0] for _ in range(2)]
     scale = PERIODS / NUMPY_PERIODS
     times[f"numpy largest_lyapunov (x{scale:.0f} from {NUMPY_PERIODS} periods)"] = [t * scale for t in t_np]
     report("one case", times, "hand loop (limit)")

@@ -1,6 +1,6 @@
 """Run every benchmark in this folder, each in its own process, and print what each measured.
 
-    python benchmarks/run_all.py            # all: startup, sweep, tangent, dask, fmu (if present)
+    python benchmarks/run_all.py            # all: startup, sweep, tangent, shooting, dask, fmu (if present)
     python benchmarks/run_all.py sweep dask # a selection
 
 Benchmarks are not tests: they print times and ratios measured in one run (see
@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-ORDER = ("startup", "sweep", "tangent", "dask", "fmu")
+ORDER = ("startup", "sweep", "tangent", "shooting", "dask", "fmu")
 
 
 def main(argv: list[str]) -> int:

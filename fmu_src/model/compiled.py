@@ -198,37 +198,31 @@ def _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j):
     y[j, 0], y[j, 1] = th, om
 
 
-@_jit()
-def _cases_serial(law, grav, p, y, s0, base, nsteps, h, phase, bound, out):
-    for j in range(p.shape[0]):
-        _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j)
+# Entry kernels, one per (law, gravity, serial/parallel), built in Python on first use: the codes are closure
+# constants, so numba compiles the case loop for that one pair with the other branches removed (with the large
+# cable code merely present in a runtime branch, the polynomial case ran 3x slower) and a process compiles or
+# loads from the disk cache only the pairs it uses (numba keys a closure's cache entry by its cell contents).
+# Worker processes run serial and never build the parallel ones.
+
+def _advance_kernel(law: int, grav: int, parallel: bool):
+    loop = prange if parallel else range
+
+    def kernel(p, y, s0, base, nsteps, h, phase, bound, out):
+        for j in loop(p.shape[0]):
+            _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j)
+
+    return _jit(parallel=parallel)(kernel)
 
 
-@_jit(parallel=True)
-def _cases_parallel(law, grav, p, y, s0, base, nsteps, h, phase, bound, out):
-    for j in prange(p.shape[0]):
-        _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j)
+_KERNELS: dict[tuple[int, int, bool], Callable] = {}
 
 
-# Entry points, one per mode so that worker processes (serial) never compile the parallel kernels.
-# The law is passed on as a literal constant, so numba compiles one kernel per law with the other
-# branch removed: with the large cable code merely present in a runtime branch, the polynomial
-# case ran 3x slower.
-
-@_jit()
-def _advance_serial(law, grav, p, y, s0, base, nsteps, h, phase, bound, out):
-    if law == LAW_POLYNOMIAL:
-        _cases_serial(LAW_POLYNOMIAL, grav, p, y, s0, base, nsteps, h, phase, bound, out)
-    else:
-        _cases_serial(LAW_CABLE, grav, p, y, s0, base, nsteps, h, phase, bound, out)
-
-
-@_jit()
-def _advance_parallel(law, grav, p, y, s0, base, nsteps, h, phase, bound, out):
-    if law == LAW_POLYNOMIAL:
-        _cases_parallel(LAW_POLYNOMIAL, grav, p, y, s0, base, nsteps, h, phase, bound, out)
-    else:
-        _cases_parallel(LAW_CABLE, grav, p, y, s0, base, nsteps, h, phase, bound, out)
+def advance_kernel(law: int, grav: int, parallel: bool) -> Callable:
+    """The batch kernel for one law and gravity code, compiled (or loaded from the disk cache) on first use."""
+    key = (int(law), int(grav), bool(parallel))
+    if key not in _KERNELS:
+        _KERNELS[key] = _advance_kernel(*key)
+    return _KERNELS[key]
 
 
 # --------------------------------------------------------------------------- drivers
@@ -253,7 +247,7 @@ def _run(packed: PackedJoint, y: np.ndarray, s0: np.ndarray, base: np.ndarray, n
     out = np.empty((n_cases, s0.shape[0], 2))
     threads = default_threads() if threads is None else threads
     parallel = threads > 1 and n_cases > 1 and numba is not None
-    kernel = _advance_parallel if parallel else _advance_serial
+    kernel = advance_kernel(packed.law, packed.gravity, parallel)
     if parallel:
         numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
     per_interval = max(1, int(np.max(nsteps, initial=1))) * max(1, n_cases)
@@ -261,8 +255,8 @@ def _run(packed: PackedJoint, y: np.ndarray, s0: np.ndarray, base: np.ndarray, n
     for start in range(0, s0.shape[0], block):
         stop = min(start + block, s0.shape[0])
         chunk = np.empty((n_cases, stop - start, 2))
-        kernel(packed.law, packed.gravity, packed.params, y, s0[start:stop], base[start:stop],
-               nsteps[start:stop], h[start:stop], phase, bound, chunk)
+        kernel(packed.params, y, s0[start:stop], base[start:stop], nsteps[start:stop], h[start:stop], phase,
+               bound, chunk)
         out[:, start:stop] = chunk
         if check is not None:
             check(float(times[stop]))
@@ -356,6 +350,7 @@ def numpy_forced_periods(joint: PendulumJoint, y: np.ndarray, n_steps: int, samp
 
 
 def warm_up(threads: int | None = None) -> None:
-    """Compile (or load from the disk cache) the kernels now, not inside the first timed call."""
+    """Compile (or load from the disk cache) the kernel of the default joint (polynomial law, exact gravity)
+    now, not inside the first timed call."""
     joint = PendulumJoint(inertia=np.ones(2), forcing=Harmonic(1.0, 1.0))
     rk4_grid_batch(joint, np.array([0.0, 0.1]), np.zeros(2), 0.05, threads=threads)
