@@ -328,3 +328,24 @@ def test_bad_input_is_refused():
         ct.lyapunov(UEDA, np.zeros(2), 10, record_every=3)
     with pytest.raises(TypeError):
         ct.monodromy(replace(UEDA, torque=object()), np.zeros(2))
+
+
+def test_a_process_builds_only_the_kernels_of_the_pairs_it_uses():
+    """One entry kernel per (kind, law, gravity, serial/parallel), built on first use: a study pays the
+    compile (or cache load) of its own pairs only (all pairs at once took minutes on a cold cache)."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = ("import numpy as np\n"
+            "from fmu_src.model import Gravity, Harmonic, PendulumJoint, PolynomialTorque, compiled\n"
+            "from fmu_src.model import compiled_tangent as ct, tangent_kernels as tk\n"
+            "j = PendulumJoint(1.0, 0.1, PolynomialTorque(1.0, 1.0), Gravity('taylor', 1.0, 0.1), Harmonic(1.0, 1.0))\n"
+            "ct.monodromy(j, np.zeros(2), 1, 4, threads=1)\n"
+            "compiled.rk4_forced_periods(j, np.zeros(2), 1, 4, threads=1)\n"
+            "print(sorted(tk._KERNELS), sorted(compiled._KERNELS))\n")
+    root = Path(__file__).resolve().parent.parent
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root, check=True,
+                         env={**os.environ, "PYTHONPATH": str(root)}).stdout.strip()
+    assert out == "[('monodromy', 0, 2, False)] [(0, 2, False)]"
