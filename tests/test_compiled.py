@@ -65,7 +65,8 @@ def test_kernel_torque_equals_the_model_law(law):
 
 @pytest.mark.parametrize("gravity", ["exact", "taylor", "off"])
 @pytest.mark.parametrize("law", sorted(LAWS))
-def test_compiled_equals_numpy_rk4(law, gravity):
+def test_compiled_equals_numpy_rk4(law, gravity, monkeypatch):
+    monkeypatch.setattr(compiled, "PARALLEL_MIN_CASE_STEPS", 0)  # 2 threads even for this small batch
     j = joint(law, gravity)
     t = np.linspace(0.0, SPAN[law], 101)
     numpy_states = rk4_grid(j.rhs, t, Y0, 0.01)
@@ -165,3 +166,9 @@ def test_without_numba_the_entry_points_fall_back_to_numpy(monkeypatch):
     np.testing.assert_allclose(compiled.rk4_grid_batch(j, t, Y0, 0.01), fast_grid, rtol=0, atol=1e-12)
     np.testing.assert_allclose(compiled.rk4_forced_periods(j, Y0, 1, 40, sample_every=4), fast_periods,
                                rtol=0, atol=1e-12)
+
+
+def test_threads_only_for_calls_with_enough_work():
+    assert not compiled.parallel(2, 40, compiled.PARALLEL_MIN_CASE_STEPS - 1)
+    assert not compiled.parallel(2, 1, 10**9) and not compiled.parallel(1, 40, 10**9)
+    assert compiled.parallel(2, 40, compiled.PARALLEL_MIN_CASE_STEPS)

@@ -264,7 +264,8 @@ def test_stroboscopic_points_and_extent_equal_compiled_rk4(law):
     np.testing.assert_allclose(s.low, window.min(axis=0), rtol=0, atol=1e-11)
 
 
-def test_batch_shapes_threads_and_escaped_lanes():
+def test_batch_shapes_threads_and_escaped_lanes(monkeypatch):
+    monkeypatch.setattr(compiled, "PARALLEL_MIN_CASE_STEPS", 0)  # threads=2 runs the parallel kernels
     j = tau1(np.array([[5.5, 9.0, 6.7], [6.8, 5.5, 9.0]]), 1.5)
     y0 = np.array([0.8, 0.0])
     serial = ct.lyapunov(j, y0, 8, 64, transient_periods=2, record_every=4, threads=1)

@@ -238,6 +238,22 @@ def default_threads() -> int:
     return numba.config.NUMBA_NUM_THREADS
 
 
+# Threads pay off only for calls with enough work: waking the pool costs ~0.1 ms on an idle machine and
+# milliseconds on a loaded one, while a Newton step of 40 lanes x 48 steps is ~0.3 ms of work (measured with
+# benchmarks/bench_shooting.py at load 12: 40-lane Floquet 9.5 ms on 2 threads, 0.6 ms on 1).
+PARALLEL_MIN_CASE_STEPS = 200_000
+
+
+def parallel(threads: int | None, n_cases: int, case_steps: int) -> bool:
+    """Whether a kernel call runs its cases on threads (setting numba's thread count if so): more than one
+    thread allowed (``default_threads``), more than one case, and at least PARALLEL_MIN_CASE_STEPS of work."""
+    threads = default_threads() if threads is None else threads
+    if threads > 1 and n_cases > 1 and numba is not None and case_steps >= PARALLEL_MIN_CASE_STEPS:
+        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+        return True
+    return False
+
+
 def _run(packed: PackedJoint, y: np.ndarray, s0: np.ndarray, base: np.ndarray, nsteps: np.ndarray,
          h: np.ndarray, phase: bool, bound: float, threads: int | None,
          check: Callable[[float], None] | None, times: np.ndarray) -> np.ndarray:
@@ -245,11 +261,8 @@ def _run(packed: PackedJoint, y: np.ndarray, s0: np.ndarray, base: np.ndarray, n
     blocks (deadline, Ctrl-C). y (n_cases, 2) is updated in place; returns (n_cases, n_int, 2)."""
     n_cases = packed.params.shape[0]
     out = np.empty((n_cases, s0.shape[0], 2))
-    threads = default_threads() if threads is None else threads
-    parallel = threads > 1 and n_cases > 1 and numba is not None
-    kernel = advance_kernel(packed.law, packed.gravity, parallel)
-    if parallel:
-        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    kernel = advance_kernel(packed.law, packed.gravity,
+                            parallel(threads, n_cases, int(np.sum(nsteps, dtype=np.int64)) * n_cases))
     per_interval = max(1, int(np.max(nsteps, initial=1))) * max(1, n_cases)
     block = max(1, STEPS_PER_CALL // per_interval)
     for start in range(0, s0.shape[0], block):

@@ -93,12 +93,10 @@ def _prepare(joint: PendulumJoint, y0: np.ndarray, steps_per_period: int, tau0: 
                   packed.params[:, compiled.P_FREQ].copy(), forcing_table(float(tau0), spp), TWO_PI / spp, spp)
 
 
-def _parallel(b: _Batch, threads: int | None) -> bool:
-    threads = compiled.default_threads() if threads is None else threads
-    if threads > 1 and b.q.shape[0] > 1 and numba is not None:
-        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
-        return True
-    return False
+def _parallel(b: _Batch, threads: int | None, periods: int | np.ndarray) -> bool:
+    """Threads for a call of ``periods`` (per case, or for all) only where the work repays them."""
+    steps = int(np.sum(np.broadcast_to(periods, (b.q.shape[0],)), dtype=np.int64)) * b.spp
+    return compiled.parallel(threads, b.q.shape[0], steps)
 
 
 def _blocks(b: _Batch, periods: int, multiple: int = 1):
@@ -147,7 +145,7 @@ def stroboscopic(joint: PendulumJoint, y0: np.ndarray, periods: int, steps_per_p
     if numba is None:
         _numpy_strobe(b, periods, extent_from, points, lo, hi)
     else:
-        kernel = _kernel("strobe", b.law, b.grav, _parallel(b, threads))
+        kernel = _kernel("strobe", b.law, b.grav, _parallel(b, threads, periods))
         for start, stop in _blocks(b, periods):
             chunk = np.empty((n, stop - start, 2))
             kernel(b.q, b.y, b.tab, b.spp, b.h, stop - start, int(extent_from) - start, chunk, lo, hi)
@@ -204,7 +202,7 @@ def lyapunov(joint: PendulumJoint, y0: np.ndarray, periods: int, steps_per_perio
         logs = _numpy_lyapunov(b, tv, periods)
         records[:] = logs.reshape(n, -1, record_every).sum(axis=2)
     else:
-        kernel = _kernel("lyapunov", b.law, b.grav, _parallel(b, threads))
+        kernel = _kernel("lyapunov", b.law, b.grav, _parallel(b, threads, periods))
         for start, stop in _blocks(b, periods, record_every):
             logs = np.empty((n, stop - start))
             kernel(b.q, b.y, tv, b.tab, b.spp, b.h, stop - start, logs)
@@ -245,7 +243,7 @@ def monodromy(joint: PendulumJoint, y0: np.ndarray, periods: int | np.ndarray = 
     if numba is None:
         _numpy_monodromy(b, nper, mats)
     else:
-        _kernel("monodromy", b.law, b.grav, _parallel(b, threads))(b.q, b.y, nper, b.tab, b.spp, b.h, mats)
+        _kernel("monodromy", b.law, b.grav, _parallel(b, threads, nper))(b.q, b.y, nper, b.tab, b.spp, b.h, mats)
     return Monodromy(b.out(b.y), b.out(mats))
 
 
