@@ -58,6 +58,17 @@ def _jit(**kwargs):
     return numba.njit(cache=True, nogil=True, error_model="numpy", **kwargs)
 
 
+def jit_pair(kernel: Callable, law: int, grav: int, parallel: bool) -> Callable:
+    """Compile a closure over one (law, gravity) pair as its own cached function.
+
+    numba names a function's cache files after its qualified name: renamed per pair, each pair has
+    its own index file, so two processes compiling different pairs at once cannot both claim one
+    data file of a shared index (which holds the same signature for every pair of a closure).
+    """
+    kernel.__qualname__ = f"{kernel.__qualname__}_law{law}_grav{grav}_{'parallel' if parallel else 'serial'}"
+    return _jit(parallel=parallel)(kernel)
+
+
 prange = numba.prange if numba is not None else range
 
 
@@ -201,7 +212,7 @@ def _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j):
 # Entry kernels, one per (law, gravity, serial/parallel), built in Python on first use: the codes are closure
 # constants, so numba compiles the case loop for that one pair with the other branches removed (with the large
 # cable code merely present in a runtime branch, the polynomial case ran 3x slower) and a process compiles or
-# loads from the disk cache only the pairs it uses (numba keys a closure's cache entry by its cell contents).
+# loads from the disk cache only the pairs it uses, each cached under its own name (``jit_pair``).
 # Worker processes run serial and never build the parallel ones.
 
 def _advance_kernel(law: int, grav: int, parallel: bool):
@@ -211,7 +222,7 @@ def _advance_kernel(law: int, grav: int, parallel: bool):
         for j in loop(p.shape[0]):
             _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j)
 
-    return _jit(parallel=parallel)(kernel)
+    return jit_pair(kernel, law, grav, parallel)
 
 
 _KERNELS: dict[tuple[int, int, bool], Callable] = {}

@@ -9,7 +9,9 @@ h = 2 pi / steps_per_period, step i at tau0 + i h, tangent vectors stepped by RK
 the state (so they are the exact derivative of the RK4 map). Per step there is no
 division and no forcing cosine: the coefficients are divided by I w once, the stage
 phases' cos/sin come from a one-period table (arithmetic in ``tangent_math``, numba
-kernels in ``tangent_kernels``, drivers here).
+kernels in ``tangent_kernels``, one per (law, gravity) pair built on first use, drivers here).
+The analysis layer's Newton shooting, Floquet and Lyapunov exponents run on these wherever
+they cover the joint (``runner.analysis.forced.phase_integration.use_kernels``).
 
 Covered: what ``compiled.supports`` covers (PendulumJoint, polynomial or cable law, gravity
 exact/taylor/off, Harmonic forcing, parameters arrays over cases), with its packing and its
@@ -305,7 +307,7 @@ def _numpy_monodromy(b: _Batch, nper: np.ndarray, mats: np.ndarray) -> None:
 
 
 def warm_up(threads: int | None = None) -> None:
-    """Compile (or load from the disk cache) the serial kernels for both laws now."""
+    """Compile (or load from the disk cache) the serial kernels of both laws, default gravity, now."""
     for torque in (None, CableTorque(3, 500.0, 20.0)):
         kw = {} if torque is None else {"torque": torque}
         joint = PendulumJoint(inertia=np.ones(2), forcing=Harmonic(1.0, 1.0), **kw)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from .compiled import _jit, prange
+from .compiled import _jit, jit_pair, prange
 from .tangent_math import step_matrix, step_state, step_tangent
 
 # --------------------------------------------------------------------------- per-case kernels
@@ -85,9 +85,9 @@ def monodromy_case(law, grav, q, y, nper, tab, spp, h, mats, j):
 # branches removed (with the branches present a step is a function call, ~2x slower) and LLVM inlines it.
 # A kernel that dispatched on the codes inside compiled code would compile all six pairs on its first call
 # (121 s for monodromy on a cold cache at load 10); here a study pays only for the pairs it uses. The disk
-# cache keys a closure by its cell contents, so each pair has its own cache entry. Choosing in Python costs
+# cache keys a closure by its cell contents as well. Choosing in Python costs
 # a dictionary look-up (numba.literally at the entry would re-type every call: ~30 ms each, which shooting
-# would pay per Newton iteration).
+# would pay per Newton iteration). Each pair is cached under its own name (``compiled.jit_pair``).
 
 def _strobe_kernel(law: int, grav: int, parallel: bool):
     loop = prange if parallel else range
@@ -96,7 +96,7 @@ def _strobe_kernel(law: int, grav: int, parallel: bool):
         for j in loop(q.shape[0]):
             strobe_case(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, j)
 
-    return _jit(parallel=parallel)(kernel)
+    return jit_pair(kernel, law, grav, parallel)
 
 
 def _lyapunov_kernel(law: int, grav: int, parallel: bool):
@@ -106,7 +106,7 @@ def _lyapunov_kernel(law: int, grav: int, parallel: bool):
         for j in loop(q.shape[0]):
             lyapunov_case(law, grav, q[j], y, tv, tab, spp, h, nper, logs, j)
 
-    return _jit(parallel=parallel)(kernel)
+    return jit_pair(kernel, law, grav, parallel)
 
 
 def _monodromy_kernel(law: int, grav: int, parallel: bool):
@@ -116,7 +116,7 @@ def _monodromy_kernel(law: int, grav: int, parallel: bool):
         for j in loop(q.shape[0]):
             monodromy_case(law, grav, q[j], y, nper, tab, spp, h, mats, j)
 
-    return _jit(parallel=parallel)(kernel)
+    return jit_pair(kernel, law, grav, parallel)
 
 
 _MAKERS = {"strobe": _strobe_kernel, "lyapunov": _lyapunov_kernel, "monodromy": _monodromy_kernel}

@@ -57,7 +57,7 @@ def use_kernels(joint: PendulumJoint, kernels: bool | None = None) -> bool:
 
     None (the default) takes them wherever they cover the joint, as ``integrate_periods`` does for
     the state: the analysis layer integrates such a joint with compiled kernels anyway, so numba
-    is loaded and a tangent kernel adds only its own load (~0.1 s from the disk cache, one
+    is loaded and a tangent kernel adds only its own load (0.02-0.15 s from the disk cache, one
     (law, gravity) pair at a time), while the numpy variational RK4 costs ~0.25 ms a step; and
     the choice depends on the joint alone, never on the batch or on a call's size (a sweep's
     Newton iterations are small calls that add up), so a case takes one path in any batch.

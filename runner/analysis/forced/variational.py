@@ -2,7 +2,9 @@
 
 dX/dt = J X with J = [[0, 1], [-f'(theta), -B / I]] and f' the model core's tangent stiffness;
 the Lyapunov exponent advances one tangent vector, Floquet multipliers and Newton shooting the
-whole 2x2 matrix (columns X e1, X e2 stored as (X11, X21, X12, X22)).
+whole 2x2 matrix (columns X e1, X e2 stored as (X11, X21, X12, X22)). The numpy path: where the
+compiled tangent kernels cover the joint (fmu_src.model.compiled_tangent) those run instead, and
+these stay as the reference they are tested against and for joints the kernels do not know.
 """
 
 from __future__ import annotations
