@@ -145,7 +145,7 @@ def test_floquet_exponent_equals_the_numpy_one():
     j = tau1(5.5, np.array([2.1, 2.1]))
     y0 = ct.stroboscopic(j, np.array([1.8, 0.0]), 300, 128, threads=1).state
     periods = np.array([1, 3])
-    want = floquet_exponent(j, y0, periods, 128).exponent
+    want = floquet_exponent(j, y0, periods, 128, kernels=False).exponent
     got = ct.floquet_exponent(j, ct.monodromy(j, y0, periods, 128, threads=1), periods)
     np.testing.assert_allclose(got, want, rtol=1e-9)
 
@@ -202,7 +202,7 @@ def test_lyapunov_equals_numpy_benettin_step_for_step():
                       1.8356288902]), np.array([1.0, 2.5743876963, 2.5743876963])),
                       forcing=Harmonic(np.array([7.5, 26.0, 9.0]), np.array([1.0, 1.0, 1.5])))
     y0 = ct.stroboscopic(j, np.array([[1.0, 0.8, 1.8], [0.0, 0.0, 0.0]]), 100, 128, threads=1).state
-    want = largest_lyapunov(j, y0, transient_periods=0, periods=20, steps_per_period=128)
+    want = largest_lyapunov(j, y0, transient_periods=0, periods=20, steps_per_period=128, kernels=False)
     got = ct.lyapunov(j, y0, 20, 128, threads=1)
     np.testing.assert_allclose(got.running, want.running, rtol=1e-7, atol=1e-9)
     np.testing.assert_allclose(got.state, want.final_state, rtol=1e-5)
@@ -233,7 +233,7 @@ def test_long_chaotic_runs_agree_with_numpy_within_their_statistical_spread():
     both = PendulumJoint(1.0, np.array([0.05, 0.0295]), PolynomialTorque(np.array([0.0, 1.8356288902]),
                          np.array([1.0, 2.5743876963])), forcing=Harmonic(np.array([7.5, 26.0]), 1.0))
     want = largest_lyapunov(both, np.array([1.0, 0.0]), transient_periods=100, periods=600,
-                            steps_per_period=128).exponent
+                            steps_per_period=128, kernels=False).exponent
     starts = np.array([np.linspace(0.5, 1.5, 64), np.zeros(64)])
     for k, j in enumerate((UEDA, tau1(26.0, 1.0))):
         ensemble = ct.lyapunov(j, starts, 600, 128, transient_periods=100).exponent
@@ -264,7 +264,8 @@ def test_stroboscopic_points_and_extent_equal_compiled_rk4(law):
     np.testing.assert_allclose(s.low, window.min(axis=0), rtol=0, atol=1e-11)
 
 
-def test_batch_shapes_threads_and_escaped_lanes():
+def test_batch_shapes_threads_and_escaped_lanes(monkeypatch):
+    monkeypatch.setattr(compiled, "PARALLEL_MIN_CASE_STEPS", 0)  # threads=2 runs the parallel kernels
     j = tau1(np.array([[5.5, 9.0, 6.7], [6.8, 5.5, 9.0]]), 1.5)
     y0 = np.array([0.8, 0.0])
     serial = ct.lyapunov(j, y0, 8, 64, transient_periods=2, record_every=4, threads=1)
@@ -328,3 +329,24 @@ def test_bad_input_is_refused():
         ct.lyapunov(UEDA, np.zeros(2), 10, record_every=3)
     with pytest.raises(TypeError):
         ct.monodromy(replace(UEDA, torque=object()), np.zeros(2))
+
+
+def test_a_process_builds_only_the_kernels_of_the_pairs_it_uses():
+    """One entry kernel per (kind, law, gravity, serial/parallel), built on first use: a study pays the
+    compile (or cache load) of its own pairs only (all pairs at once took minutes on a cold cache)."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = ("import numpy as np\n"
+            "from fmu_src.model import Gravity, Harmonic, PendulumJoint, PolynomialTorque, compiled\n"
+            "from fmu_src.model import compiled_tangent as ct, tangent_kernels as tk\n"
+            "j = PendulumJoint(1.0, 0.1, PolynomialTorque(1.0, 1.0), Gravity('taylor', 1.0, 0.1), Harmonic(1.0, 1.0))\n"
+            "ct.monodromy(j, np.zeros(2), 1, 4, threads=1)\n"
+            "compiled.rk4_forced_periods(j, np.zeros(2), 1, 4, threads=1)\n"
+            "print(sorted(tk._KERNELS), sorted(compiled._KERNELS))\n")
+    root = Path(__file__).resolve().parent.parent
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root, check=True,
+                         env={**os.environ, "PYTHONPATH": str(root)}).stdout.strip()
+    assert out == "[('monodromy', 0, 2, False)] [(0, 2, False)]"

@@ -58,6 +58,17 @@ def _jit(**kwargs):
     return numba.njit(cache=True, nogil=True, error_model="numpy", **kwargs)
 
 
+def jit_pair(kernel: Callable, law: int, grav: int, parallel: bool) -> Callable:
+    """Compile a closure over one (law, gravity) pair as its own cached function.
+
+    numba names a function's cache files after its qualified name: renamed per pair, each pair has
+    its own index file, so two processes compiling different pairs at once cannot both claim one
+    data file of a shared index (which holds the same signature for every pair of a closure).
+    """
+    kernel.__qualname__ = f"{kernel.__qualname__}_law{law}_grav{grav}_{'parallel' if parallel else 'serial'}"
+    return _jit(parallel=parallel)(kernel)
+
+
 prange = numba.prange if numba is not None else range
 
 
@@ -198,37 +209,31 @@ def _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j):
     y[j, 0], y[j, 1] = th, om
 
 
-@_jit()
-def _cases_serial(law, grav, p, y, s0, base, nsteps, h, phase, bound, out):
-    for j in range(p.shape[0]):
-        _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j)
+# Entry kernels, one per (law, gravity, serial/parallel), built in Python on first use: the codes are closure
+# constants, so numba compiles the case loop for that one pair with the other branches removed (with the large
+# cable code merely present in a runtime branch, the polynomial case ran 3x slower) and a process compiles or
+# loads from the disk cache only the pairs it uses, each cached under its own name (``jit_pair``).
+# Worker processes run serial and never build the parallel ones.
+
+def _advance_kernel(law: int, grav: int, parallel: bool):
+    loop = prange if parallel else range
+
+    def kernel(p, y, s0, base, nsteps, h, phase, bound, out):
+        for j in loop(p.shape[0]):
+            _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j)
+
+    return jit_pair(kernel, law, grav, parallel)
 
 
-@_jit(parallel=True)
-def _cases_parallel(law, grav, p, y, s0, base, nsteps, h, phase, bound, out):
-    for j in prange(p.shape[0]):
-        _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j)
+_KERNELS: dict[tuple[int, int, bool], Callable] = {}
 
 
-# Entry points, one per mode so that worker processes (serial) never compile the parallel kernels.
-# The law is passed on as a literal constant, so numba compiles one kernel per law with the other
-# branch removed: with the large cable code merely present in a runtime branch, the polynomial
-# case ran 3x slower.
-
-@_jit()
-def _advance_serial(law, grav, p, y, s0, base, nsteps, h, phase, bound, out):
-    if law == LAW_POLYNOMIAL:
-        _cases_serial(LAW_POLYNOMIAL, grav, p, y, s0, base, nsteps, h, phase, bound, out)
-    else:
-        _cases_serial(LAW_CABLE, grav, p, y, s0, base, nsteps, h, phase, bound, out)
-
-
-@_jit()
-def _advance_parallel(law, grav, p, y, s0, base, nsteps, h, phase, bound, out):
-    if law == LAW_POLYNOMIAL:
-        _cases_parallel(LAW_POLYNOMIAL, grav, p, y, s0, base, nsteps, h, phase, bound, out)
-    else:
-        _cases_parallel(LAW_CABLE, grav, p, y, s0, base, nsteps, h, phase, bound, out)
+def advance_kernel(law: int, grav: int, parallel: bool) -> Callable:
+    """The batch kernel for one law and gravity code, compiled (or loaded from the disk cache) on first use."""
+    key = (int(law), int(grav), bool(parallel))
+    if key not in _KERNELS:
+        _KERNELS[key] = _advance_kernel(*key)
+    return _KERNELS[key]
 
 
 # --------------------------------------------------------------------------- drivers
@@ -244,6 +249,22 @@ def default_threads() -> int:
     return numba.config.NUMBA_NUM_THREADS
 
 
+# Threads pay off only for calls with enough work: waking the pool costs ~0.1 ms on an idle machine and
+# milliseconds on a loaded one, while a Newton step of 40 lanes x 48 steps is ~0.3 ms of work (measured with
+# benchmarks/bench_shooting.py at load 12: 40-lane Floquet 9.5 ms on 2 threads, 0.6 ms on 1).
+PARALLEL_MIN_CASE_STEPS = 200_000
+
+
+def parallel(threads: int | None, n_cases: int, case_steps: int) -> bool:
+    """Whether a kernel call runs its cases on threads (setting numba's thread count if so): more than one
+    thread allowed (``default_threads``), more than one case, and at least PARALLEL_MIN_CASE_STEPS of work."""
+    threads = default_threads() if threads is None else threads
+    if threads > 1 and n_cases > 1 and numba is not None and case_steps >= PARALLEL_MIN_CASE_STEPS:
+        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+        return True
+    return False
+
+
 def _run(packed: PackedJoint, y: np.ndarray, s0: np.ndarray, base: np.ndarray, nsteps: np.ndarray,
          h: np.ndarray, phase: bool, bound: float, threads: int | None,
          check: Callable[[float], None] | None, times: np.ndarray) -> np.ndarray:
@@ -251,18 +272,15 @@ def _run(packed: PackedJoint, y: np.ndarray, s0: np.ndarray, base: np.ndarray, n
     blocks (deadline, Ctrl-C). y (n_cases, 2) is updated in place; returns (n_cases, n_int, 2)."""
     n_cases = packed.params.shape[0]
     out = np.empty((n_cases, s0.shape[0], 2))
-    threads = default_threads() if threads is None else threads
-    parallel = threads > 1 and n_cases > 1 and numba is not None
-    kernel = _advance_parallel if parallel else _advance_serial
-    if parallel:
-        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    kernel = advance_kernel(packed.law, packed.gravity,
+                            parallel(threads, n_cases, int(np.sum(nsteps, dtype=np.int64)) * n_cases))
     per_interval = max(1, int(np.max(nsteps, initial=1))) * max(1, n_cases)
     block = max(1, STEPS_PER_CALL // per_interval)
     for start in range(0, s0.shape[0], block):
         stop = min(start + block, s0.shape[0])
         chunk = np.empty((n_cases, stop - start, 2))
-        kernel(packed.law, packed.gravity, packed.params, y, s0[start:stop], base[start:stop],
-               nsteps[start:stop], h[start:stop], phase, bound, chunk)
+        kernel(packed.params, y, s0[start:stop], base[start:stop], nsteps[start:stop], h[start:stop], phase,
+               bound, chunk)
         out[:, start:stop] = chunk
         if check is not None:
             check(float(times[stop]))
@@ -356,6 +374,7 @@ def numpy_forced_periods(joint: PendulumJoint, y: np.ndarray, n_steps: int, samp
 
 
 def warm_up(threads: int | None = None) -> None:
-    """Compile (or load from the disk cache) the kernels now, not inside the first timed call."""
+    """Compile (or load from the disk cache) the kernel of the default joint (polynomial law, exact gravity)
+    now, not inside the first timed call."""
     joint = PendulumJoint(inertia=np.ones(2), forcing=Harmonic(1.0, 1.0))
     rk4_grid_batch(joint, np.array([0.0, 0.1]), np.zeros(2), 0.05, threads=threads)
