@@ -204,7 +204,8 @@ class HbmVsTime(Kind):
         z = hb.solve(omega, guess)
         theta_h = hb.basis(tau) @ z
         stable_h = bool(np.max(np.abs(hb.floquet_multipliers(z[None], np.array([omega])))) < 1.0)
-        amp_h = float(half_peak_to_peak(hb.signal(z, 4 * spp)))  # same measure as the integration's
+        sig = hb.signal(z, 4 * spp)  # one period, endpoint excluded: close it to measure it as a circle
+        amp_h = float(half_peak_to_peak(np.append(sig, sig[:1]), periodic=True))  # the integration's measure
 
         t = tau / omega
         columns = {"theta": y[:, 0], "omega": y[:, 1], "theta_hbm": theta_h, "error_hbm": y[:, 0] - theta_h}

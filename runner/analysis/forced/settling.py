@@ -78,9 +78,10 @@ def integrate_until_repeating(joint: PendulumJoint, y0: np.ndarray, steps_per_pe
     that, at most ``max_periods``: not settled by then, the last periods are measured and
     ``settled`` is False. |theta| beyond ``escape`` (or a non-finite state) raises DivergenceError.
     """
-    spp, taus, ys = steps_per_period, [], []
+    spp, taus, ys, strobes = steps_per_period, [], [], []
     state, done = np.asarray(y0, dtype=float), 0
     needed = (transient_periods or 0) + measure_periods
+    lo = hi = None  # running extremes of the state, so each chunk costs its own length, not the run's
     while True:
         n = chunk_periods if transient_periods is None else needed - done
         n = max(1, min(n, max_periods - done))
@@ -89,15 +90,17 @@ def integrate_until_repeating(joint: PendulumJoint, y0: np.ndarray, steps_per_pe
             raise DivergenceError(f"the integration left |theta| <= {escape:g} rad within {done + n} periods")
         taus.append(traj.tau if not taus else traj.tau[1:])
         ys.append(traj.y if not ys else traj.y[1:])
+        strobes.append(ys[-1][::spp] if len(ys) == 1 else traj.y[spp::spp])
         done, state = done + n, traj.y[-1]
-        y = np.concatenate(ys)
+        lo = np.min(traj.y, axis=0) if lo is None else np.minimum(lo, np.min(traj.y, axis=0))
+        hi = np.max(traj.y, axis=0) if hi is None else np.maximum(hi, np.max(traj.y, axis=0))
         if transient_periods is not None:
             if done >= needed:
-                return np.concatenate(taus), y, transient_periods, True
+                return np.concatenate(taus), np.concatenate(ys), transient_periods, True
             continue
-        strobe = y[::spp]
-        idx = settle_index(strobe, settle_tol * float(np.max(np.ptp(y, axis=0)) or 1.0))
+        strobe = np.concatenate(strobes)
+        idx = settle_index(strobe, settle_tol * float(np.max(hi - lo) or 1.0))
         if idx is not None and done - idx >= measure_periods:
-            return np.concatenate(taus), y, idx, True
+            return np.concatenate(taus), np.concatenate(ys), idx, True
         if done >= max_periods:  # not settled: measure the last periods anyway, and say so
-            return np.concatenate(taus), y, done - measure_periods, False
+            return np.concatenate(taus), np.concatenate(ys), done - measure_periods, False
