@@ -98,14 +98,14 @@ def run_forced(joint: PendulumJoint, y0: np.ndarray, transient_periods: int = 50
         scale = float(np.max(np.ptp(lanes[:, :, j], axis=0))) if np.all(np.isfinite(lanes[:, :, j])) else 0.0
         res = stroboscopic_period(strobe[:, :, j], scale, max_period, rtol)
         periods.append(res)
-        settled.append(None if res.period is None else _first_repeat(history[:, :, j], res.period, rtol * res.scale))
+        settled.append(None if res.period is None else first_repeat(history[:, :, j], res.period, rtol * res.scale))
     scales = np.array([r.scale for r in periods]).reshape(window.y.shape[2:])
     lyap, method = engine.exponent(joint, window.y[-1], [r.period for r in periods], scales, steps_per_period,
                                    lyapunov_periods, floquet_for_periodic)
     return ForcedRun(transient, window, periods, settled, lyap, steps_per_period, method)
 
 
-def _first_repeat(points: np.ndarray, period: int, tol: float) -> int:
+def first_repeat(points: np.ndarray, period: int, tol: float) -> int:
     """First index n0 with |P[n + period] - P[n]| <= tol for every n >= n0 (points (n, 2))."""
     d = np.linalg.norm(points[period:] - points[:-period], axis=1)
     bad = np.nonzero(~(d <= tol))[0]

@@ -57,12 +57,23 @@ def largest_lyapunov(joint: PendulumJoint, y0: np.ndarray, transient_periods: in
         running, final = run.running, run.state
     else:
         running, final = _numpy_benettin(joint, omega, y, transient_periods, periods, steps_per_period)
+    exponent, spread, converged = running_convergence(running, windows, rtol, atol)
+    return LyapunovEstimate(exponent=exponent, spread=spread, converged=converged, running=running,
+                            final_state=final)
+
+
+def running_convergence(running: np.ndarray, windows: int = 5, rtol: float = 0.05, atol: float = 2e-3
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(exponent, spread, converged) of a running Benettin estimate (n_periods, ...): the one judgement.
+
+    The spread is max - min of the running estimate at ``windows`` equally spaced window ends
+    across the run's second half; converged when it is below ``atol + rtol |exponent|``.
+    """
+    periods = running.shape[0]
     ends = np.unique(np.linspace(periods // 2, periods, windows + 1).astype(int))[1:] - 1
-    tail = running[ends]
-    spread = np.ptp(tail, axis=0)
+    spread = np.ptp(running[ends], axis=0)
     exponent = running[-1]
-    return LyapunovEstimate(exponent=exponent, spread=spread, converged=spread <= atol + rtol * np.abs(exponent),
-                            running=running, final_state=final)
+    return exponent, spread, spread <= atol + rtol * np.abs(exponent)
 
 
 def _deadline(periods_done: int) -> None:

@@ -13,14 +13,13 @@ import numpy as np
 
 from fmu_src.model import compiled_tangent as ct
 
-from ..analysis.classify import _first_repeat
+from ..analysis.classify import first_repeat
+from ..analysis.lyapunov import running_convergence
 from ..analysis.forced.poincare import stroboscopic_period
 from ..backends.base import check_deadline
 from .forced_response import ForcedIntegrationSpec
 
 CHUNK_LANES = 4096  # lanes per kernel pass: bounds the stroboscopic record (~6 kB a lane at the Ch. 4 settings)
-# Benettin convergence judgement of runner.analysis.lyapunov.largest_lyapunov (its defaults)
-LYAPUNOV_WINDOWS, LYAPUNOV_RTOL, LYAPUNOV_ATOL = 5, 0.05, 2e-3
 
 
 @dataclass(frozen=True)
@@ -76,7 +75,7 @@ def classify_lanes(joint_of, y0: np.ndarray, spec: ForcedIntegrationSpec, thread
             if per.period is not None:
                 found[j] = per.period
                 res["period"][lane] = per.period
-                res["settled_at"][lane] = _first_repeat(history, per.period, spec.period_rtol * per.scale)
+                res["settled_at"][lane] = first_repeat(history, per.period, spec.period_rtol * per.scale)
         res["amplitude"][lanes] = 0.5 * (s.high.reshape(2, -1)[0] - s.low.reshape(2, -1)[0])
         strobe[:, lanes] = points[-1]
         if spec.lyapunov_periods:
@@ -105,17 +104,8 @@ def _exponents(joint_of, lanes: np.ndarray, state: np.ndarray, found: np.ndarray
             lyap = ct.lyapunov(joint_of(idx), state[:, rest], spec.lyapunov_periods, spp, threads=threads,
                                check=_deadline(spec.transient_periods + spec.window_periods))
         running = np.asarray(lyap.running).reshape(spec.lyapunov_periods, -1)
-        exponent, spread = running[-1], _spread(running)
-        res["exponent"][idx], res["spread"][idx] = exponent, spread
-        converged[idx] = spread <= LYAPUNOV_ATOL + LYAPUNOV_RTOL * np.abs(exponent)
+        res["exponent"][idx], res["spread"][idx], converged[idx] = running_convergence(running)  # as largest_lyapunov
         method[idx] = "benettin"
-
-
-def _spread(running: np.ndarray) -> np.ndarray:
-    """max - min of the running estimate at the window ends across the run's second half (as largest_lyapunov)."""
-    periods = running.shape[0]
-    ends = np.unique(np.linspace(periods // 2, periods, LYAPUNOV_WINDOWS + 1).astype(int))[1:] - 1
-    return np.ptp(running[ends], axis=0)
 
 
 def response_labels(r: LaneResults) -> list[str]:
