@@ -169,6 +169,12 @@ class Branch:
     # frequencies [rad/s] where Newton failed (the step fell below ds_min, or no start) and the continuation was
     # restarted past them; the points on either side of a gap are not joined (no fold is read across one)
     gaps: tuple[float, ...] = ()
+    segment_starts: tuple[int, ...] = ()  # indices of the points where the continuation restarted after a gap
+
+    @property
+    def restarts(self) -> tuple[float, ...]:
+        """The frequencies [rad/s] where the continuation took up the branch again after each gap."""
+        return tuple(float(self.omega[i]) for i in self.segment_starts)
 
 
 def continue_branch(joint: PendulumJoint, omega_start: float, omega_end: float, harmonics: int = 5,
@@ -254,7 +260,7 @@ def continue_branch(joint: PendulumJoint, omega_start: float, omega_end: float, 
     return Branch(omega=w, coefficients=z, amplitude=0.5 * np.ptp(hb.signal(z), axis=1),
                   first_harmonic=np.hypot(z[:, 1], z[:, 2]), phase=np.arctan2(z[:, 2], z[:, 1]), stable=stable,
                   multipliers=mult, tangent_omega=tan[:, -1], folds=folds, harmonics=hb.H, stopped=stopped,
-                  gaps=tuple(gaps))
+                  gaps=tuple(gaps), segment_starts=tuple(sorted(breaks)))
 
 
 def _restart(hb: HarmonicBalance, w: float, guess: np.ndarray | None, heading: float, span: float, lo: float,
@@ -311,35 +317,46 @@ def _correct(hb, Y_pred, tangent, scale, tol, max_iter: int = 10):
     return None
 
 
-def _refine_fold(hb: HarmonicBalance, X1: np.ndarray, X2: np.ndarray) -> Fold:
-    """Fold between two branch points: root of dw/dsigma on the curve R = 0, l . z = sigma, l = chord in z."""
-    l = X2[:-1] - X1[:-1]
-    l /= np.linalg.norm(l)
-    s1, s2 = l @ X1[:-1], l @ X2[:-1]
-    cache = {}
+class ChordCurve:
+    """The branch between two of its points X1, X2 = (z, w), parametrised by sigma = l . z (l: the chord in z).
 
-    def point(sigma):
-        lam = (sigma - s1) / (s2 - s1)
-        X = (1 - lam) * X1 + lam * X2
+    ``point(sigma)`` is the balanced solution on the plane l . z = sigma (Newton from the chord's
+    interpolate), so a scalar along the branch (dw/dsigma for a fold, a Floquet multiplier for
+    a loss of stability) can be root-found in sigma between s1 = l . z1 and s2 = l . z2.
+    """
+
+    def __init__(self, hb: HarmonicBalance, X1: np.ndarray, X2: np.ndarray):
+        self.hb, self.X1, self.X2 = hb, np.asarray(X1, float), np.asarray(X2, float)
+        l = self.X2[:-1] - self.X1[:-1]
+        self.l = l / np.linalg.norm(l)
+        self.s1, self.s2 = float(self.l @ self.X1[:-1]), float(self.l @ self.X2[:-1])
+
+    def _system(self, X: np.ndarray) -> np.ndarray:
+        jz, jw = self.hb.jacobian(X[:-1], X[-1])
+        return np.vstack([np.column_stack([jz, jw]), np.concatenate([self.l, [0.0]])])
+
+    def point(self, sigma: float) -> np.ndarray:
+        lam = (sigma - self.s1) / (self.s2 - self.s1)
+        X = (1 - lam) * self.X1 + lam * self.X2
         for _ in range(50):
-            jz, jw = hb.jacobian(X[:-1], X[-1])
-            A = np.vstack([np.column_stack([jz, jw]), np.concatenate([l, [0.0]])])
-            r = np.concatenate([hb.residual(X[:-1], X[-1]), [l @ X[:-1] - sigma]])
-            step = np.linalg.solve(A, -r)
+            r = np.concatenate([self.hb.residual(X[:-1], X[-1]), [self.l @ X[:-1] - sigma]])
+            step = np.linalg.solve(self._system(X), -r)
             X = X + step
             if np.linalg.norm(step) <= 1e-14 * max(1.0, np.linalg.norm(X)):
                 break
-        jz, jw = hb.jacobian(X[:-1], X[-1])
-        A = np.vstack([np.column_stack([jz, jw]), np.concatenate([l, [0.0]])])
-        dX = np.linalg.solve(A, np.concatenate([np.zeros(hb.n), [1.0]]))
-        cache[sigma] = X
-        return dX[-1]
+        return X
 
-    sigma = brentq(point, s1, s2, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
-    X = cache.get(sigma)
-    if X is None:
-        point(sigma)
-        X = cache[sigma]
+    def omega_slope(self, X: np.ndarray) -> float:
+        """dw/dsigma at the curve's point X: zero at a fold."""
+        return float(np.linalg.solve(self._system(X), np.concatenate([np.zeros(self.hb.n), [1.0]]))[-1])
+
+
+def _refine_fold(hb: HarmonicBalance, X1: np.ndarray, X2: np.ndarray) -> Fold:
+    """Fold between two branch points: root of dw/dsigma on the curve R = 0, l . z = sigma, l = chord in z."""
+    curve = ChordCurve(hb, X1, X2)
+    sigma = brentq(lambda sg: curve.omega_slope(curve.point(sg)), curve.s1, curve.s2, xtol=1e-15,
+                   rtol=4 * np.finfo(float).eps, maxiter=200)
+    X = curve.point(sigma)
     return Fold(omega=float(X[-1]), amplitude=float(0.5 * np.ptp(hb.signal(X[:-1]))))
 
 
