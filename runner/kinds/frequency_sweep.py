@@ -305,7 +305,8 @@ def multi_harmonic_branch(joint: PendulumJoint, lo: float, hi: float, harmonics:
     """The continued branch, or None; a failure never discards the finished time-domain sweep.
 
     Frequencies where Newton failed and the continuation restarted past them are reported as
-    hbm_gaps (count) and hbm_gap_first (rad/s); a continuation that failed as a whole leaves
+    hbm_gaps (count), hbm_gap_first and hbm_gap_restart (where it took the branch up again, rad/s),
+    with hbm_harmonics (H); a continuation that failed as a whole leaves
     hbm_error (its message) and no curve.
     """
     from ..analysis import mhbm
@@ -315,10 +316,13 @@ def multi_harmonic_branch(joint: PendulumJoint, lo: float, hi: float, harmonics:
     except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
         s.put("hbm_gaps", 1)
         s.put("hbm_gap_first", lo, "rad/s")
+        s.put("hbm_harmonics", harmonics)
         s.put("hbm_error", f"H = {harmonics} continuation failed: {str(exc)[:200]}")
         return None
     s.put("hbm_gaps", len(br.gaps))
     s.put("hbm_gap_first", br.gaps[0] if br.gaps else float("nan"), "rad/s")
+    s.put("hbm_gap_restart", br.restarts[0] if br.restarts else float("nan"), "rad/s")
+    s.put("hbm_harmonics", harmonics)
     return br
 
 
@@ -397,8 +401,8 @@ class FrequencySweepKind(BatchedKind):
                 parts.append(multi_harmonic_rows(branch, case.hbm.harmonics))
         if case.refine_jumps:
             if branch is None and s.values["jump"] and not case.hbm.harmonics:  # folds beside the refined jumps
-                branch = multi_harmonic_branch(joint, float(w[0]), float(w[-1]), FOLD_HARMONICS, Scalars(),
-                                               stability=False)
+                branch = multi_harmonic_branch(joint, float(w[0]), float(w[-1]), FOLD_HARMONICS, s,
+                                               stability=False)  # its gaps are the folds' caveat: recorded
             refine_jumps(case, joint, sweep, lane, None if branch is None else [f.omega for f in branch.folds], s)
         table = _concat(parts)
         table["curve"] = table["curve"].astype(str)

@@ -43,6 +43,7 @@ class CaseVerdict:
     actual: float = math.nan  # scalar claims: computed and claimed value, in the column's unit
     expected: float = math.nan
     allowed: float = math.nan
+    notes: tuple[str, ...] = ()  # what is incomplete in the case's computation (runner.reference.computation_notes)
 
 
 @dataclass(frozen=True, eq=False)

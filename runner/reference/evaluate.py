@@ -30,6 +30,7 @@ for True (False).
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, Callable
 
@@ -38,6 +39,7 @@ import numpy as np
 from ..compare.verdict import Verdict, combine
 from .claim_results import CaseVerdict, ClaimResult, SeriesTrace, claim_statement, listed
 from .claims_file import REFERENCE_DIR
+from .computation_notes import computation_notes
 from .judges import judge_ordering, judge_scalar, judge_series, judge_trend, series_reference
 from .qualitative import classify_against, judge_qualitative
 from .study_results import StudyResults, select_cases
@@ -58,8 +60,11 @@ def evaluate_claim(results: StudyResults, claim: Any, reference_dir: Path = REFE
     rows, problem = select_cases(results, claim.where)
     if problem:
         return nc(problem)
+    column = _claim_column(results, claim)
     if claim.type == "trend":
-        return judge_trend(results, claim, rows)
+        trend = judge_trend(results, claim, rows)
+        notes = [f"{results.label(row)}: {n}" for _, row in rows.iterrows() for n in computation_notes(row, column)]
+        return replace(trend, reason="; ".join([trend.reason] * bool(trend.reason) + notes)) if notes else trend
     judge: Callable[..., CaseVerdict | tuple[CaseVerdict, SeriesTrace | None]] = {
         "scalar": judge_scalar, "qualitative": judge_qualitative, "ordering": judge_ordering, "series": judge_series}[claim.type]
     context = series_reference(claim, reference_dir) if claim.type == "series" else None
@@ -77,8 +82,17 @@ def evaluate_claim(results: StudyResults, claim: Any, reference_dir: Path = REFE
             out, trace = out
             if trace is not None:
                 traces.append(trace)
-        verdicts.append(out)
+        notes = tuple(computation_notes(row, column))
+        verdicts.append(replace(out, notes=notes) if notes else out)
     return _aggregate(results, claim, verdicts, traces)
+
+
+def _claim_column(results: StudyResults, claim: Any) -> str:
+    """The column a claim is judged on (manifest column, or the case-file column of a series claim)."""
+    if claim.type == "series":
+        return str(claim.column or claim.y)
+    name = claim.quantity if claim.type != "ordering" else claim.greater
+    return results.column(name) or name
 
 
 
@@ -112,10 +126,12 @@ def _aggregate(results: StudyResults, claim: Any, verdicts: list[CaseVerdict],
 
 
 def _reason(verdict: Verdict, verdicts: list[CaseVerdict]) -> str:
+    """The judged reason, then what is incomplete in the cases' computations (each case's notes)."""
     if len(verdicts) == 1:
-        return verdicts[0].reason
+        return "; ".join([verdicts[0].reason] * bool(verdicts[0].reason) + list(verdicts[0].notes))
     counts = {v: sum(c.verdict is v for c in verdicts) for v in Verdict}
     summary = ", ".join(f"{n} {v}" for v, n in counts.items() if n) + f" of {len(verdicts)} cases"
     first = next((c for c in verdicts if c.verdict is verdict and c.reason), None)
-    return summary + (f"; {first.label}: {first.reason}" if first and verdict is not Verdict.PASS else "")
+    judged = summary + (f"; {first.label}: {first.reason}" if first and verdict is not Verdict.PASS else "")
+    return "; ".join([judged] + [f"{c.label}: {n}" for c in verdicts for n in c.notes])
 

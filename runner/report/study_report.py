@@ -18,6 +18,7 @@ from typing import Any
 from ..compare.verdict import Verdict
 from ..reference.claim_results import ClaimResult
 from ..reference.claims_file import REFERENCE_DIR, claims_of_study
+from ..reference.computation_notes import computation_notes
 from ..reference.evaluate import StudyResults, evaluate_claims
 from ..reference.verdicts_file import ClaimVerdict, StudyVerdicts
 from ..frames import distinct_values
@@ -96,6 +97,7 @@ def _render(results: StudyResults, report: StudyVerdicts, figures: dict[str, Pat
                  f", source: {h.esc(report.source or 'not stated')}; {report.ok} of {counted(report.cases, 'case')} "
                  "ok.</p>")
     parts.append(_verdict_section(report))
+    parts.append(_computation_section(results))
     parts.append(_figure_section(results, report, figures))
     parts.append(_cases_section(results))
     parts.append(_parameter_section(results))
@@ -127,6 +129,16 @@ def _verdict_section(report: StudyVerdicts) -> str:
                 for v in unjudged]
         out.append("</ul>")
     return "\n".join(out)
+
+
+def _computation_section(results: StudyResults) -> str:
+    """Cases whose computation is incomplete (a harmonic-balance continuation with gaps), from their scalars."""
+    items = [f"<li><b>{h.esc(results.label(row))}</b>: {h.esc(note)}</li>"
+             for _, row in results.manifest.iterrows() if row.get("status") == "ok"
+             for note in computation_notes(row)]
+    if not items:
+        return ""
+    return "<h2>Where the computation is incomplete</h2><ul>" + "".join(items) + "</ul>"
 
 
 def _figure_section(results: StudyResults, report: StudyVerdicts, figures: dict[str, Path]) -> str:
