@@ -249,7 +249,8 @@ def refine_jumps(case: "FrequencySweepStudy", joint: PendulumJoint, sweep: Frequ
     Scalars per sweep direction d (up: the upward sweep's jump, down: the downward's):
     jump_frequency_d (the bracket's middle; the grid's midpoint stays as jump_frequency_d_grid),
     jump_d_bracket_low / _high, jump_d_fold_mhbm (the nearest fold of the multi-harmonic
-    continuation) and jump_d_minus_fold, all in rad/s.
+    continuation) and jump_d_minus_fold, all in rad/s; jump_d_amplitude_on [rad], the branch's
+    amplitude at the bracket's end where it still exists (where the figure's jump arrow starts).
     """
     def col(a):
         return a.reshape(a.shape[0], -1)[:, lane]
@@ -262,14 +263,14 @@ def refine_jumps(case: "FrequencySweepStudy", joint: PendulumJoint, sweep: Frequ
     for d, direction in (("up", sweep.up), ("down", sweep.down)):
         amp, pair = col(direction.amplitude), pairs[d]
         s.put(f"jump_frequency_{d}_grid", s.values[f"jump_frequency_{d}"], "rad/s")
-        low = high = fold = float("nan")
+        low = high = fold = amp_on = float("nan")
         if pair is not None:
             on, off = pair
             state = direction.final_state.reshape(w.size, 2, -1)[on, :, lane]
             edge = float(w[-1] if off > on else w[0])
             br = refine_jump(joint, state, float(w[on]), float(w[off]), float(amp[on]), float(amp[off]),
                              case.jump_resolution, spec.steps_per_period, limit=edge)
-            low, high = br.low, br.high
+            low, high, amp_on = br.low, br.high, br.amplitude_on
             s.put(f"jump_frequency_{d}", br.middle, "rad/s")
             step = float(w[1] - w[0])
             near = [f for f in folds or [] if abs(f - br.middle) <= 2 * step]  # a fold of this jump, not another
@@ -278,6 +279,7 @@ def refine_jumps(case: "FrequencySweepStudy", joint: PendulumJoint, sweep: Frequ
         s.put(f"jump_{d}_bracket_low", low, "rad/s")
         s.put(f"jump_{d}_bracket_high", high, "rad/s")
         s.put(f"jump_{d}_fold_mhbm", fold, "rad/s")
+        s.put(f"jump_{d}_amplitude_on", amp_on, "rad")  # the branch's amplitude where it was last found
         s.put(f"jump_{d}_minus_fold", 0.5 * (low + high) - fold, "rad/s")
 
 

@@ -80,47 +80,156 @@ def broken(x: np.ndarray, y: np.ndarray, rel: float = 0.08) -> tuple[np.ndarray,
 
 
 def response_figure(stored, cases, path: Path, title: str) -> Path:
-    """Amplitude and phase against frequency: sweeps as markers, harmonic balance as lines."""
+    """Amplitude and phase against frequency (sweeps as markers, harmonic balance as lines), each refined jump
+    as an arrow with the multi-harmonic fold beside it, and a third panel of the jumps against those folds."""
     plt = pyplot()
 
-    fig, (ax_a, ax_p) = plt.subplots(1, 2, figsize=(13, 4.8), constrained_layout=True)
+    refined = any(np.isfinite(_number(row.get(f"jump_{d}_minus_fold"))) for row, _, _ in cases for d in ("up", "down"))
+    fig, axes = plt.subplots(1, 3 if refined else 2, figsize=(18 if refined else 13, 5.6), constrained_layout=True,
+                             gridspec_kw={"width_ratios": [3, 3, 2] if refined else [1, 1]})
+    ax_a, ax_p = axes[0], axes[1]
     for n, (row, frame, _units) in enumerate(cases[:MAX_LINES]):
         color = f"C{n % 10}"
-        label = stored.label(row)
+        x = _frequency(frame)
         for curve, marker in (("sweep_up", "^"), ("sweep_down", "v")):
             f = frame[frame["curve"] == curve]
             for ax, col in ((ax_a, "amplitude"), (ax_p, "phase")):
-                ax.plot(f["omega"], f[col], marker, color=color, ms=3.5, mfc="none" if curve == "sweep_down" else color,
-                        ls="none", label=f"{label}: RK4 {curve.split('_')[1]}" if ax is ax_a else None)
+                ax.plot(x[f.index], f[col], marker, color=color, ms=3.5, mfc="none" if curve == "sweep_down" else color,
+                        ls="none")
         for curve in sorted(set(frame["curve"]) - {"sweep_up", "sweep_down"}):
             f = frame[frame["curve"] == curve]
             for b in sorted(set(f["branch"])):
-                fb = f[f["branch"] == b].sort_values("omega")
+                fb = f[f["branch"] == b]
+                fb = fb.iloc[np.argsort(x[fb.index].to_numpy(), kind="stable")]
                 for stable, style in ((True, "-"), (False, ":")):
                     g = fb[fb["stable"] == stable]
-                    name = "one-term HBM" if curve == "hbm_one_term" else f"HBM {curve[4:]}"
-                    lab = f"{label}: {name} {'stable' if stable else 'unstable'}" if b == 0 or not stable else None
                     for ax, col in ((ax_a, "amplitude"), (ax_p, "phase")):
-                        x, y = broken(g["omega"].to_numpy(), g[col].to_numpy())
-                        ax.plot(x, y, style, color=color, lw=1.0, alpha=0.8 if curve == "hbm_one_term" else 0.5,
-                                label=lab if ax is ax_a and len(g) else None)
-        jumps = [row.get("jump_frequency_up"), row.get("jump_frequency_down")]
-        for j in jumps:
-            if j is not None and np.isfinite(j):
-                ax_a.axvline(j, color=color, lw=0.6, ls="--", alpha=0.6)
+                        xs, ys = broken(x[g.index].to_numpy(), g[col].to_numpy())
+                        ax.plot(xs, ys, style, color=color, lw=1.0, alpha=0.8 if curve == "hbm_one_term" else 0.5)
+        draw_jumps(ax_a, row, frame, color)
     ax_a.set_ylabel("amplitude [rad] (RK4: half peak-to-peak; HBM: A)")
     ax_p.set_ylabel("phase lag of the first harmonic [rad]")
     for ax in (ax_a, ax_p):
         ax.set_xlabel("forcing frequency w [rad/s]")
         ax.grid(True, alpha=0.3)
-    ax_a.set_title("amplitude (dashed verticals: jumps of the RK4 sweeps)")
+    folds = any(np.isfinite(_number(row.get(f"jump_{d}_fold_mhbm"))) for row, _, _ in cases for d in ("up", "down"))
+    ax_a.set_title("amplitude (arrows: refined jumps" + ("; diamonds: multi-harmonic folds)" if folds else ")"))
     ax_p.set_title("phase")
-    handles, labels = ax_a.get_legend_handles_labels()
-    uniq = dict(zip(labels, handles))
-    ax_a.legend(uniq.values(), uniq.keys(), fontsize=7)
+    if refined:
+        jump_fold_panel(axes[2], stored, cases[:MAX_LINES])
+    response_legend(fig, ax_a, stored, cases[:MAX_LINES], any(len(set(f["curve"])) > 2 for _, f, _ in cases))
     fig.suptitle(title)
     save_figure(fig, path)
     return path
+
+
+def _frequency(frame):
+    """The forcing-frequency column of a frequency-sweep case file, under its old or its new name."""
+    return frame["forcing_frequency"] if "forcing_frequency" in frame else frame["omega"]
+
+
+def _number(value) -> float:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def jump_span(row, frame, direction: str, at: float) -> tuple[float, float] | None:
+    """The amplitudes a sweep jumps between at frequency ``at``.
+
+    From: the branch's amplitude where the refinement last found it (``jump_<d>_amplitude_on``),
+    else the sweep's nearest point before the jump. To: the other sweep's amplitude at ``at``
+    (it is on the branch landed on, away from that branch's own fold), interpolated."""
+    def curve(name):
+        f = frame[frame["curve"] == f"sweep_{name}"]
+        x, amp = _frequency(frame)[f.index].to_numpy(), f["amplitude"].to_numpy()
+        ok = np.isfinite(amp)
+        order = np.argsort(x[ok])
+        return x[ok][order], amp[ok][order]
+
+    x, amp = curve(direction)
+    other_x, other = curve("down" if direction == "up" else "up")
+    before = x < at if direction == "up" else x > at
+    if not before.any() or other_x.size < 2 or not other_x[0] <= at <= other_x[-1]:
+        return None
+    start = _number(row.get(f"jump_{direction}_amplitude_on"))
+    if not np.isfinite(start):
+        start = amp[before][np.argmin(np.abs(x[before] - at))]
+    return float(start), float(np.interp(at, other_x, other))
+
+
+def draw_jumps(ax, row, frame, color: str) -> None:
+    """Each sweep's jump as a vertical arrow at its refined frequency (the bracket's middle), from the branch it
+    leaves to the one it lands on, and the nearest multi-harmonic fold as a diamond where the branch ends."""
+    for d in ("up", "down"):
+        at = _number(row.get(f"jump_frequency_{d}"))
+        if not np.isfinite(at):
+            continue
+        span = jump_span(row, frame, d, at)
+        if span is None:
+            ax.axvline(at, color=color, lw=0.6, ls="--", alpha=0.6)
+            continue
+        start, end = span
+        ax.annotate("", xy=(at, end), xytext=(at, start),
+                    arrowprops={"arrowstyle": "-|>", "color": color, "lw": 1.0, "ls": "--", "shrinkA": 0, "shrinkB": 2})
+        fold = _number(row.get(f"jump_{d}_fold_mhbm"))
+        if np.isfinite(fold):
+            ax.plot([fold], [start], "D", color=color, ms=5, mfc="white", mew=1.2)
+
+
+def jump_fold_panel(ax, stored, cases) -> None:
+    """The refined jumps minus their multi-harmonic folds [rad/s], with each bracket's half-width as an error bar.
+
+    On the amplitude panel a jump and its fold are a few thousandths apart on an axis of several rad/s:
+    here the difference is read. The band is +- the jump resolution asked for."""
+    resolution = max((_number(row.get("jump_resolution")) for row, _, _ in cases), default=float("nan"))
+    names = []
+    for n, (row, _frame, _units) in enumerate(cases):
+        for k, (d, marker) in enumerate((("up", "^"), ("down", "v"))):
+            diff = _number(row.get(f"jump_{d}_minus_fold"))
+            if not np.isfinite(diff):
+                continue
+            half = 0.5 * (_number(row.get(f"jump_{d}_bracket_high")) - _number(row.get(f"jump_{d}_bracket_low")))
+            y = len(names)
+            ax.errorbar([diff], [y], xerr=[[half], [half]] if np.isfinite(half) else None, fmt=marker,
+                        color=f"C{n % 10}", ms=7, mfc="none" if d == "down" else f"C{n % 10}", capsize=3)
+            ax.annotate(f"{diff:+.4f}", (diff, y), textcoords="offset points", xytext=(8, 4), fontsize=8)
+            names.append(f"{stored.label(row)}\njump {d} at {_number(row.get(f'jump_frequency_{d}')):.4f}")
+    ax.axvline(0.0, color="k", lw=0.8)
+    if np.isfinite(resolution):
+        ax.axvspan(-resolution, resolution, color="0.85", zorder=0, label=f"+- jump resolution ({resolution:g} rad/s)")
+        ax.legend(fontsize=7, loc="lower right")
+    ax.set_yticks(range(len(names)), names, fontsize=7)
+    ax.set_ylim(-0.7, len(names) - 0.3)
+    ax.invert_yaxis()
+    ax.set_xlabel("refined jump minus fold [rad/s] (bar: bracket)")
+    ax.set_title("jumps against the folds")
+    ax.grid(True, axis="x", alpha=0.3)
+    lo, hi = ax.get_xlim()
+    span = max(abs(lo), abs(hi), 2 * (resolution if np.isfinite(resolution) else 0.0))
+    ax.set_xlim(-1.25 * span, 1.25 * span)
+
+
+def response_legend(fig, ax, stored, cases, harmonic_balance: bool) -> None:
+    """One entry per case (its colour) and one per drawing style, below the amplitude panel: the legend of every
+    case times every curve covered the data."""
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], color=f"C{n % 10}", lw=3, label=stored.label(row)) for n, (row, _, _) in enumerate(cases)]
+    styles = [Line2D([], [], marker="^", ls="none", color="k", label="RK4 sweep up"),
+              Line2D([], [], marker="v", ls="none", color="k", mfc="none", label="RK4 sweep down")]
+    if harmonic_balance:
+        styles += [Line2D([], [], ls="-", color="k", label="harmonic balance, stable"),
+                   Line2D([], [], ls=":", color="k", label="harmonic balance, unstable")]
+    def drawn(name):
+        return any(np.isfinite(_number(row.get(name.format(d)))) for row, _, _ in cases for d in ("up", "down"))
+
+    if drawn("jump_frequency_{}"):
+        styles.append(Line2D([], [], ls="--", color="k", marker=r"$\uparrow$", label="jump (refined)"))
+    if drawn("jump_{}_fold_mhbm"):
+        styles.append(Line2D([], [], marker="D", ls="none", color="k", mfc="white", label="multi-harmonic fold"))
+    ax.legend(handles=handles + styles, fontsize=7, loc="upper left", ncol=2 if len(handles) + len(styles) > 8 else 1)
 
 
 
