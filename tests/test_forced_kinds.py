@@ -1,15 +1,17 @@
 """The forced-dynamics kinds end to end through `cjoint run`: Parquet case files, manifest columns, plots,
-and their numbers against independent references (analytic Floquet exponent, one-term HBM folds,
-the double-well Duffing's period doubling, the two wells of a weakly forced double well)."""
+and their numbers against independent references: the analytic Floquet exponent, and orbits, folds and
+the period doubling of the exact equations computed here with scipy's DOP853 at rtol 1e-11
+(tests/duffing_reference.py: the right-hand side written out, Newton with the variational equation),
+the one-term folds from the discriminant of the one-term amplitude cubic (numpy only)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
 import pytest
+from scipy.optimize import brentq, fsolve
 
-from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
-from runner.analysis import hbm
+from duffing_reference import closed_orbit, first_harmonic, half_peak_to_peak, period_map
 from runner.cli import main
 
 FORCED = """
@@ -84,30 +86,89 @@ def test_forced_response_writes_series_and_classified_scalars(write_study, tmp_p
     assert {"time", "theta", "omega", "strobe", "steady"} <= set(series.columns)
     assert np.all(np.diff(series["time"]) > 0)
     assert series["strobe"].sum() == 30 + 33 + 1 and series["steady"].sum() == 33 * 64 + 1
-    # small forcing: the measured amplitude is close to the linear one, 0.1 / |1 - w^2 + i w|
-    assert m.loc[0, "amplitude"] == pytest.approx(0.1 / abs(1 - 2.5**2 + 2.5j), rel=2e-3)
+    # the orbit of the exact equation (DOP853, closed by Newton): RK4 at 64 steps per period is within ~1e-7
+    for k, force in enumerate((0.1, 0.3)):
+        p = closed_orbit(np.zeros(2), 2.5, 1.0, 1.0, 0.5, force)
+        assert m.loc[k, "amplitude"] == pytest.approx(half_peak_to_peak(p, 2.5, 1.0, 1.0, 0.5, force), rel=1e-5)
+        assert m.loc[k, "first_harmonic"] == pytest.approx(first_harmonic(p, 2.5, 1.0, 1.0, 0.5, force), rel=1e-5)
 
 
-def test_frequency_sweep_jumps_within_one_step_of_the_one_term_folds(write_study, tmp_path):
-    # lightly damped hardening Duffing, zeta = 0.02: one-term folds at 1.175 (jump up) and 1.688 (jump down)
-    folder, m = _run(write_study, tmp_path, SWEEP, "fsweep")
-    joint = PendulumJoint(1.0, 0.04, PolynomialTorque(1.0, 0.5), forcing=Harmonic(0.15, 1.0))
-    low, high = (f.omega for f in hbm.fold_points(hbm.duffing_coefficients(joint)))
-    row = m.iloc[0]
-    assert row["jump"]
-    assert abs(row["jump_frequency_up"] - high) <= SWEEP_STEP
-    assert abs(row["jump_frequency_down"] - low) <= SWEEP_STEP
-    assert row["hbm_fold_low"] == pytest.approx(low, rel=1e-12)
-    assert row["hbm_fold_high"] == pytest.approx(high, rel=1e-12)
-    assert row["bend"] == "hardening" and row["probe0_branches"] == 2
+DUFFING = dict(B=0.04, A=1.0, Y=0.5, F=0.15)  # the SWEEP study's oscillator
+
+
+def one_term_folds(B: float, A: float, Y: float, F: float, lo: float, hi: float) -> list[float]:
+    """Folds of the one-term balance u [(A - w^2 + 3/4 Y u)^2 + (B w)^2] = F^2 (u = amplitude^2): the
+    frequencies where its cubic in u has a double root, i.e. where the cubic's discriminant vanishes."""
+    def discriminant(w):
+        k = A - w * w
+        a3, a2, a1, a0 = (0.75 * Y) ** 2, 1.5 * Y * k, k * k + (B * w) ** 2, -F * F
+        return (18 * a3 * a2 * a1 * a0 - 4 * a2**3 * a0 + a2**2 * a1**2 - 4 * a3 * a1**3 - 27 * a3**2 * a0**2)
+
+    grid = np.linspace(lo, hi, 2001)
+    d = np.array([discriminant(w) for w in grid])
+    return [brentq(discriminant, grid[i], grid[i + 1], xtol=1e-15) for i in np.flatnonzero(np.diff(np.sign(d)))]
+
+
+def exact_fold(p: np.ndarray, w: float) -> float:
+    """The fold of the exact period map next to (p, w): Phi(P) = P and det(DPhi - I) = 0, by fsolve."""
+    def equations(u):
+        phi, jac = period_map(u[:2], u[2], **DUFFING)
+        return np.concatenate([phi - u[:2], [np.linalg.det(jac - np.eye(2))]])
+
+    u, _, ok, msg = fsolve(equations, np.concatenate([p, [w]]), xtol=1e-12, full_output=True)
+    assert ok == 1, msg
+    return float(u[2])
+
+
+@pytest.fixture(scope="module")
+def fsweep(tmp_path_factory):
+    base = tmp_path_factory.mktemp("fsweep")
+    folder, m = _run(lambda text, name: (base / name).write_text(text) and base / name, base, SWEEP, "fsweep")
     table = pd.read_parquet(folder / "cases" / "case-0000.parquet")
+    frequency = table["forcing_frequency"] if "forcing_frequency" in table else table["omega"]
+    return m.iloc[0], table, frequency
+
+
+def test_frequency_sweep_against_the_one_term_folds_and_the_exact_orbits(fsweep):
+    # lightly damped hardening Duffing, zeta = 0.02: one-term folds at 1.175 (jump down) and 1.688 (jump up)
+    row, table, frequency = fsweep
+    low, high = one_term_folds(**DUFFING, lo=0.9, hi=1.8)
+    assert row["hbm_fold_low"] == pytest.approx(low, rel=1e-10)
+    assert row["hbm_fold_high"] == pytest.approx(high, rel=1e-10)
+    assert row["jump"] and row["bend"] == "hardening" and row["probe0_branches"] == 2
     assert set(table["curve"]) == {"sweep_up", "sweep_down", "hbm_one_term"}
-    assert not table["omega"].isna().any()
-    # away from the folds the time-domain amplitude agrees with the one-term curve (one solution there)
-    up = table[table["curve"] == "sweep_up"].set_index("omega")["first_harmonic"]
-    co = hbm.duffing_coefficients(joint)
+    assert not frequency.isna().any()
+    for d, near in (("up", high), ("down", low)):  # the one-term fold only approximates the exact one
+        assert abs(row[f"jump_frequency_{d}"] - near) <= SWEEP_STEP
+    # away from the folds there is one orbit: the sweep's first harmonic against the exact one
+    up = table[table["curve"] == "sweep_up"]
     for w in (0.9, 1.8):
-        assert up.loc[w] == pytest.approx(hbm.amplitudes(co, w)[-1], rel=0.02)
+        at = up[np.isclose(frequency[up.index], w)]
+        p = closed_orbit(np.zeros(2), w, **DUFFING)
+        assert at["first_harmonic"].item() == pytest.approx(first_harmonic(p, w, **DUFFING), rel=1e-4)
+
+
+@pytest.mark.xfail(strict=True, reason="runner/analysis/forced/jumps.py keeps a bracket end set by a probe from a "
+                   "state half a grid step away (Newton correction above SHOOT_REACH) and never probes it again from "
+                   "the nearby carried orbit: the upward jump stops at 1.6871, 0.006 below the fold (issue 13)")
+def test_frequency_sweep_jumps_at_the_exact_folds(fsweep):
+    # each refined jump against the fold of the exact equation, found from the sweep's last orbit on the branch
+    # before it, within the bracket plus RK4's shift of the fold (test_jump_refinement: 1e-4 at 64 steps)
+    row, table, frequency = fsweep
+    for d in ("up", "down"):
+        jump = row[f"jump_frequency_{d}"]
+        curve = table[table["curve"] == f"sweep_{d}"]
+        w_all = frequency[curve.index].to_numpy()
+        before = np.flatnonzero(w_all < jump) if d == "up" else np.flatnonzero(w_all > jump)
+        k = before[np.argmax(w_all[before])] if d == "up" else before[np.argmin(w_all[before])]
+        w = float(w_all[k])
+        assert abs(jump - exact_fold(_start_of(curve.iloc[k], w), w)) < 0.005, (d, jump)
+
+
+def _start_of(point, w: float) -> np.ndarray:
+    """A start for the reference orbit at the sweep point: the one-harmonic orbit with its amplitude and lag."""
+    a, lag = float(point["first_harmonic"]), float(point["phase"])
+    return np.array([a * np.cos(lag), a * w * np.sin(lag)])
 
 
 def test_amplitude_sweep_finds_the_period_doubling(write_study, tmp_path):

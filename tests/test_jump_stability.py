@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
+from duffing_reference import period_map as reference_map
 from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
 from runner.analysis import mhbm
 from runner.analysis.forced.jumps import refine_jump
@@ -24,16 +24,7 @@ JOINT = PendulumJoint(1.0, B0, PolynomialTorque(A0, Y0), forcing=Harmonic(T0, 1.
 
 
 def period_map(p: np.ndarray, w: float) -> tuple[np.ndarray, np.ndarray]:
-    def rhs(t, z):
-        x, v = z[0], z[1]
-        k = A0 + 3 * Y0 * x * x
-        m = z[2:].reshape(2, 2)
-        return np.concatenate([[v, T0 * np.cos(w * t) - B0 * v - A0 * x - Y0 * x**3],
-                               np.array([m[1], -k * m[0] - B0 * m[1]]).ravel()])
-
-    sol = solve_ivp(rhs, (0.0, 2 * np.pi / w), np.concatenate([p, np.eye(2).ravel()]), method="DOP853",
-                    rtol=1e-11, atol=1e-13)
-    return sol.y[:2, -1], sol.y[2:, -1].reshape(2, 2)
+    return reference_map(p, w, B0, A0, Y0, T0)
 
 
 def lower_orbit(w: float, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -13,6 +13,8 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq, fsolve
 
+from duffing_reference import closed_orbit, period_map
+
 from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
 from runner.analysis import mhbm
 from runner.analysis.mhbm_stability import (critical_kind, hill_multipliers, shooting_multipliers,
@@ -23,31 +25,6 @@ HARD = dict(B=0.04, A=1.0, Y=0.5, F=0.15)
 # double-well Duffing x'' + 0.3 x' - x + x^3 = g cos(1.2 t): the period-1 orbit in a well doubles between g = 0.26
 # and 0.27 (Guckenheimer & Holmes' cascade)
 WELL = dict(B=0.3, A=-1.0, Y=1.0, W=1.2)
-
-
-def period_map(p: np.ndarray, w: float, B: float, A: float, Y: float, F: float) -> tuple[np.ndarray, np.ndarray]:
-    """Phi(P) after one forcing period of x'' + B x' + A x + Y x^3 = F cos(w t), and DPhi, by DOP853."""
-    def rhs(t, z):
-        x, v = z[0], z[1]
-        k = A + 3 * Y * x * x
-        m = z[2:].reshape(2, 2)
-        return np.concatenate([[v, F * np.cos(w * t) - B * v - A * x - Y * x**3], np.array([m[1], -k * m[0] - B * m[1]]).ravel()])
-
-    sol = solve_ivp(rhs, (0.0, 2 * np.pi / w), np.concatenate([p, np.eye(2).ravel()]), method="DOP853",
-                    rtol=1e-11, atol=1e-13)
-    return sol.y[:2, -1], sol.y[2:, -1].reshape(2, 2)
-
-
-def closed_orbit(p: np.ndarray, w: float, B: float, A: float, Y: float, F: float) -> np.ndarray:
-    """The period-1 orbit through the stroboscopic point next to p: Newton with the variational DPhi."""
-    p = np.array(p, dtype=float)
-    for _ in range(30):
-        phi, jac = period_map(p, w, B, A, Y, F)
-        step = np.linalg.solve(jac - np.eye(2), p - phi)
-        p = p + step
-        if np.linalg.norm(step) <= 1e-13 * max(1.0, np.linalg.norm(p)):
-            return p
-    raise AssertionError("the reference orbit did not close")
 
 
 def _start(hb: mhbm.HarmonicBalance, z: np.ndarray, w: float) -> np.ndarray:
