@@ -2,7 +2,10 @@
 base_excitation, sea_dynamics, actuator_power, damping_identification.
 
 References are independent of the code under test: exact derivatives of the prescribed
-motion, the closed-form linear oscillator, the inversion of a cubic, the other SEA form.
+motion, the closed-form linear oscillator, the inversion of a cubic, the equations written out
+here and integrated by scipy's DOP853 at rtol 1e-11 (the SEA's two forms, the free pendulum's
+record for the identification, with a noise model of its own), and the cable law of model.md 2.2
+written out here and fitted by numpy's least squares.
 """
 
 from __future__ import annotations
@@ -16,8 +19,6 @@ import pandas as pd
 import pytest
 from scipy.integrate import trapezoid
 
-from fmu_src.model import Gravity, PendulumJoint, PolynomialTorque
-from runner.analysis.identification import synthetic_record
 from runner.analysis.cable_fit import THESIS_CASES
 from runner.reference.claims_file import REFERENCE_DIR, load_claims
 from runner.cli import main
@@ -189,6 +190,36 @@ def test_torque_fit_reports_r2_and_turns_from_hardening_to_softening(write_study
         # stiffness column is d tau / d delta (against a 2nd-order difference of the torque column)
         np.testing.assert_allclose(frame["stiffness"][1:-1], np.gradient(tau, d)[1:-1], rtol=1e-4)
     assert low["a_rel_diff"] == pytest.approx((low["fit_a"] - 1.3734157) / 1.3734157, rel=1e-12)
+    # the law of model.md 2.2 written out here, fitted by numpy's least squares on the study's 1001 points
+    d = np.linspace(-0.9, 0.9, 1001)
+    for row in (low, high):
+        tau = cable_torque(d, N=1, k=2800.0, F0=float(row["torque.F0"]))
+        (a, y), *_ = np.linalg.lstsq(np.column_stack([d, d**3]), tau, rcond=None)
+        assert row["fit_a"] == pytest.approx(a, rel=1e-7) and row["fit_y"] == pytest.approx(y, rel=1e-6)
+    # T = N^2 k dl J1 + N F0 J1 is affine in F0, and so is the fitted cubic: its zero from the two fits
+    f_lo, f_hi = float(low["torque.F0"]), float(high["torque.F0"])
+    zero = f_lo - low["fit_y"] * (f_hi - f_lo) / (high["fit_y"] - low["fit_y"])
+    assert low["F0_sign_change"] == pytest.approx(zero, rel=1e-6)
+
+
+def cable_torque(theta: np.ndarray, N: int, k: float, F0: float, l3: float = 0.030, lam: float = 0.45,
+                 lam1: float = 0.267) -> np.ndarray:
+    """One cable branch's torque T = N^2 k (l - l(0)) l' + N F0 l' [N m] from the geometry of model.md 2.2
+    (SI lengths), l' by a 4th-order central difference of l (step 1e-4 rad: error ~1e-13 relative)."""
+    l1, R = lam * l3, lam1 * l3
+    a = 4 * R
+
+    def length(th):
+        l2sq = l1**2 + l3**2 - 2 * l1 * l3 * np.cos(th)
+        s = l1 * np.sin(th)
+        lm, lp = np.sqrt(4 * l2sq - 4 * a * s + a * a), np.sqrt(4 * l2sq + 4 * a * s + a * a)
+        beta = np.arccos((a - 2 * s) / lm) - np.arccos(a / lm) + np.pi / 2
+        gamma = np.arccos((a + 2 * s) / lp) - np.arccos(a / lp) + np.pi / 2
+        return a * (beta + gamma) / 2 + np.sqrt(l2sq - a * s) + np.sqrt(l2sq + a * s)
+
+    h = 1e-4
+    slope = (length(theta - 2 * h) - 8 * length(theta - h) + 8 * length(theta + h) - length(theta + 2 * h)) / (12 * h)
+    return N**2 * k * (length(theta) - length(0.0)) * slope + N * F0 * slope
 
 
 def test_fit_at_the_sign_change_pretension_has_no_cubic(write_study, tmp_path):
@@ -264,6 +295,23 @@ def test_two_inertia_error_obeys_the_error_equation(write_study, tmp_path):
     a, b = case_frame(two), case_frame(err)
     np.testing.assert_allclose(a["error"], b["error"], rtol=0, atol=1e-8)
     np.testing.assert_allclose(a["error_rate"], b["error_rate"], rtol=0, atol=1e-5 * np.max(np.abs(b["error_rate"])))
+    # both against Eq. 6.2 written out here (motor and pendulum lines, e = theta_m - theta_p) and DOP853
+    from scipy.integrate import solve_ivp
+
+    im, ip, bd, k1, k3, tm, w = 0.554, 746.4011, 22.0, 1373.4157, 1926.1543, 2000.0, 1.8
+
+    def rhs(t, s):
+        thp, omp, thm, omm = s
+        e, de = thm - thp, omm - omp
+        tau = k1 * e + k3 * e**3 + bd * de
+        return [omp, tau / ip, omm, (tm * np.cos(w * t) - tau) / im]
+
+    t = b["time"].to_numpy()
+    sol = solve_ivp(rhs, (0.0, t[-1]), [0.0, 0.0, 0.01, 0.0], method="DOP853", rtol=1e-11, atol=1e-13, t_eval=t)
+    error, rate = sol.y[2] - sol.y[0], sol.y[3] - sol.y[1]
+    for frame in (a, b):
+        np.testing.assert_allclose(frame["error"], error, rtol=0, atol=1e-8)
+        np.testing.assert_allclose(frame["error_rate"], rate, rtol=0, atol=1e-5 * np.max(np.abs(rate)))
 
 
 def test_constant_motor_torque_settles_at_the_static_error(write_study, tmp_path):
@@ -307,12 +355,24 @@ def test_error_equation_with_gravity_is_a_study_error():
 # --------------------------------------------------------------------------- damping_identification
 
 I_ID, B_ID, A_ID, Y_ID = 748.199e-6, 22e-3, 6.6000619, 51.3427229
-GRAVITY_ID = Gravity("exact", 0.05138, 93.2e-3)
+MGL_ID = 0.05138 * 9.81 * 93.2e-3
+
+
+def free_record(t: np.ndarray, theta0: float, rng: np.random.Generator) -> np.ndarray:
+    """The free pendulum I th'' + B th' + a th + y th^3 + m g l sin th = 0 from rest, written out here and integrated
+    by DOP853, read by a sensor with Gaussian noise (1e-3 rad) and a 2e-4 rad quantiser: not the fit's own model."""
+    from scipy.integrate import solve_ivp
+
+    def rhs(_, s):
+        return [s[1], -(B_ID * s[1] + A_ID * s[0] + Y_ID * s[0] ** 3 + MGL_ID * np.sin(s[0])) / I_ID]
+
+    clean = solve_ivp(rhs, (t[0], t[-1]), [theta0, 0.0], method="DOP853", rtol=1e-11, atol=1e-13, t_eval=t).y[0]
+    return np.round((clean + 1e-3 * rng.standard_normal(t.size)) / 2e-4) * 2e-4
 
 
 def test_identification_recovers_b_a_y_within_its_intervals_read_only(write_study, tmp_path):
     t = np.linspace(0.0, 0.5, 801)
-    _, noisy = synthetic_record(PendulumJoint(I_ID, B_ID, PolynomialTorque(A_ID, Y_ID), GRAVITY_ID), t, 0.3, 1e-3, 7)
+    noisy = free_record(t, 0.3, np.random.default_rng(7))
     data = tmp_path / "record.csv"
     rows = "".join(f"{float(a) * 1e3!r},{float(b)!r}\n" for a, b in zip(t, noisy))
     data.write_text("# synthetic\ntime [ms],theta [rad]\n" + rows)

@@ -171,13 +171,38 @@ def _start_of(point, w: float) -> np.ndarray:
     return np.array([a * np.cos(lag), a * w * np.sin(lag)])
 
 
+WELL = dict(B=0.3, A=-1.0, Y=1.0)  # the AMPLITUDE study's double well, forced at w = 1.2
+
+
+def well_doubling() -> float:
+    """The forcing amplitude where the right well's period-1 orbit doubles: the exact map's multiplier -1."""
+    p = np.array([1.0, 0.0])
+    for _ in range(100):  # settle in the right well at gamma = 0.2
+        p = period_map(p, 1.2, **WELL, F=0.2)[0]
+    p = closed_orbit(p, 1.2, **WELL, F=0.265)
+
+    def equations(u):
+        phi, jac = period_map(u[:2], 1.2, **WELL, F=u[2])
+        return np.concatenate([phi - u[:2], [np.linalg.det(jac + np.eye(2))]])
+
+    u, _, ok, msg = fsolve(equations, np.concatenate([p, [0.265]]), xtol=1e-12, full_output=True)
+    assert ok == 1, msg
+    return float(u[2])
+
+
 def test_amplitude_sweep_finds_the_period_doubling(write_study, tmp_path):
     folder, m = _run(write_study, tmp_path, AMPLITUDE, "asweep")
     table = pd.read_parquet(folder / "cases" / "case-0000.parquet")
     up = table[table["direction"] == "up"].groupby("forcing_amplitude")["period"].first()
-    assert up.iloc[0] == 1  # gamma = 0.20: period 1 (Guckenheimer & Holmes' sequence)
-    assert up.loc[np.isclose(up.index, 0.28)].item() == 2
-    assert m.loc[0, "max_period_found_up"] >= 2 and m.loc[0, "first_amplitude_not_period1_up"] > 0.2
+    # the exact equation's doubling (0.2655; Guckenheimer & Holmes' cascade): period 1 on the grid below it,
+    # period 2 on the first grid amplitudes above it (the next doubling comes only near 0.28-0.29)
+    doubling = well_doubling()
+    assert 0.26 < doubling < 0.27
+    grid = up.index.to_numpy()
+    assert (up[grid < doubling] == 1).all()
+    assert up.loc[np.isclose(grid, 0.27)].item() == 2 and up.loc[np.isclose(grid, 0.28)].item() == 2
+    assert m.loc[0, "first_amplitude_not_period1_up"] == pytest.approx(grid[grid > doubling].min(), rel=1e-12)
+    assert m.loc[0, "max_period_found_up"] >= 2
 
 
 def test_basin_map_separates_the_two_wells(write_study, tmp_path):
@@ -186,7 +211,11 @@ def test_basin_map_separates_the_two_wells(write_study, tmp_path):
     assert row["attractors"] == 2 and row["attractor_periods"] == "1,1"
     assert row["not_periodic_share"] == 0 and row["escaped_share"] == 0
     assert np.sign(row["attractor0_theta"]) != np.sign(row["attractor1_theta"])
-    assert all(abs(abs(row[f"attractor{k}_theta"]) - 1.0) < 0.3 for k in (0, 1))  # near the wells at +-1
+    # each attractor's stroboscopic point against the exact orbit in that well (DOP853, Newton from the well)
+    for k in (0, 1):
+        well = np.sign(row[f"attractor{k}_theta"])
+        p = closed_orbit(np.array([well, 0.0]), 1.0, 0.5, -1.0, 1.0, 0.05)
+        assert [row[f"attractor{k}_theta"], row[f"attractor{k}_omega"]] == pytest.approx(p, abs=1e-5)
 
 
 def test_jump_frequencies_take_the_main_multi_valued_interval():
