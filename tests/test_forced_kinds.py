@@ -126,12 +126,29 @@ def fsweep(tmp_path_factory):
     folder, m = _run(lambda text, name: (base / name).write_text(text) and base / name, base, SWEEP, "fsweep")
     table = pd.read_parquet(folder / "cases" / "case-0000.parquet")
     frequency = table["forcing_frequency"] if "forcing_frequency" in table else table["omega"]
-    return m.iloc[0], table, frequency
+    return m.iloc[0], table, frequency, folder
+
+
+def test_the_response_figure_shows_the_refined_jumps_against_the_folds(fsweep):
+    from matplotlib.image import imread
+
+    from runner.plotting.forced import jump_span
+
+    row, table, frequency, folder = fsweep
+    height, width = imread(folder / "plots" / "frequency_response.png").shape[:2]
+    assert (width, height) == (18 * 110, round(5.6 * 110))  # three panels: amplitude, phase, jumps minus folds
+    # the upward jump's arrow: from the branch's amplitude where the refinement last found it to the downward
+    # sweep's amplitude at the jump (the branch landed on), interpolated between its grid points
+    start, end = jump_span(row, table, "up", row["jump_frequency_up"])
+    assert start == row["jump_up_amplitude_on"] and start > 2.0
+    down = table[table["curve"] == "sweep_down"]
+    assert end == pytest.approx(np.interp(row["jump_frequency_up"], frequency[down.index], down["amplitude"]))
+    assert end < 0.5 * start
 
 
 def test_frequency_sweep_against_the_one_term_folds_and_the_exact_orbits(fsweep):
     # lightly damped hardening Duffing, zeta = 0.02: one-term folds at 1.175 (jump down) and 1.688 (jump up)
-    row, table, frequency = fsweep
+    row, table, frequency, _ = fsweep
     low, high = one_term_folds(**DUFFING, lo=0.9, hi=1.8)
     assert row["hbm_fold_low"] == pytest.approx(low, rel=1e-10)
     assert row["hbm_fold_high"] == pytest.approx(high, rel=1e-10)
@@ -154,7 +171,7 @@ def test_frequency_sweep_against_the_one_term_folds_and_the_exact_orbits(fsweep)
 def test_frequency_sweep_jumps_at_the_exact_folds(fsweep):
     # each refined jump against the fold of the exact equation, found from the sweep's last orbit on the branch
     # before it, within the bracket plus RK4's shift of the fold (test_jump_refinement: 1e-4 at 64 steps)
-    row, table, frequency = fsweep
+    row, table, frequency, _ = fsweep
     for d in ("up", "down"):
         jump = row[f"jump_frequency_{d}"]
         curve = table[table["curve"] == f"sweep_{d}"]

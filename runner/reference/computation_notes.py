@@ -10,8 +10,9 @@ failed continuation never discards the sweep (runner.kinds.frequency_sweep).
 
 from __future__ import annotations
 
-import math
 from typing import Any, Mapping
+
+from .qualitative import finite_number
 
 # parts of the names of manifest columns computed from the multi-harmonic continuation (hbm_fold_low/high are the
 # one-term closed form's folds and do not depend on it)
@@ -30,10 +31,10 @@ def computation_notes(row: Mapping[str, Any], column: str | None = None) -> list
     ``hbm_gap_restart`` [rad/s], ``hbm_harmonics`` and ``hbm_error`` (a continuation that
     failed as a whole).
     """
-    gaps = _number(row.get("hbm_gaps"))
+    gaps = finite_number(row.get("hbm_gaps"))
     if not gaps:
         return []
-    harmonics = _number(row.get("hbm_harmonics"))
+    harmonics = finite_number(row.get("hbm_harmonics"))
     which = f"H = {int(harmonics)} harmonic-balance continuation" if harmonics else "harmonic-balance continuation"
     error = row.get("hbm_error")
     if isinstance(error, str) and error:
@@ -41,7 +42,7 @@ def computation_notes(row: Mapping[str, Any], column: str | None = None) -> list
                  "this case's sweep")
         hole = "it gave nothing here, so this verdict has no continuation value to rest on"
     else:
-        first, restart = _number(row.get("hbm_gap_first")), _number(row.get("hbm_gap_restart"))
+        first, restart = finite_number(row.get("hbm_gap_first")), finite_number(row.get("hbm_gap_restart"))
         at = f" at ω = {first:.6g} rad/s" if first is not None else ""
         past = f" and restarted at ω = {restart:.6g} rad/s" if restart is not None else " and restarted past it"
         count = f" ({int(gaps)} failed frequencies)" if gaps > 1 else ""
@@ -54,13 +55,3 @@ def computation_notes(row: Mapping[str, Any], column: str | None = None) -> list
         return [f"{found}; {column} comes from that continuation: {hole}"]
     return [f"{found}; {column} comes from the time-domain sweep, which ran in full: this verdict does not depend "
             "on the continuation"]
-
-
-def _number(value: Any) -> float | None:
-    if value is None or isinstance(value, str):
-        return None
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        return None
-    return number if math.isfinite(number) else None

@@ -42,15 +42,15 @@ def found_in_data(expected: Any, found: str, row: Mapping[str, Any], column: str
     plane alone takes for chaos. Other rows: the column's value against the claimed one.
     """
     parts = [f"the computation finds {column} = {found or 'no value'}, the source says {expected}"]
-    period = _number(row.get("period"))
-    settled = _number(row.get("settled_at_period"))
-    transient = _number(row.get("transient_periods"))
-    exponent = _number(row.get("lyapunov_exponent"))
+    period = finite_number(row.get("period"))
+    settled = finite_number(row.get("settled_at_period"))
+    transient = finite_number(row.get("transient_periods"))
+    exponent = finite_number(row.get("lyapunov_exponent"))
     if period is not None and period >= 1:
         where = f" after {int(settled)} forcing periods" if settled is not None else ""
         parts.append(f"the stroboscopic points repeat with period {int(period)}{where}")
-    elif row.get("max_period") is not None and _number(row.get("max_period")) is not None:
-        parts.append(f"no period up to {int(_number(row['max_period']))} was found")
+    elif row.get("max_period") is not None and finite_number(row.get("max_period")) is not None:
+        parts.append(f"no period up to {int(finite_number(row['max_period']))} was found")
     if exponent is not None:
         converged = row.get("lyapunov_converged")
         state = "" if not isinstance(converged, (bool, np.bool_)) else (
@@ -65,7 +65,8 @@ def found_in_data(expected: Any, found: str, row: Mapping[str, Any], column: str
     return "; ".join(parts)
 
 
-def _number(value: Any) -> float | None:
+def finite_number(value: Any) -> float | None:
+    """A finite number from a manifest cell, or None (missing, NaN, a word or a flag)."""
     if value is None or isinstance(value, (bool, np.bool_, str)):
         return None
     try:
