@@ -309,23 +309,29 @@ def multi_harmonic_branch(joint: PendulumJoint, lo: float, hi: float, harmonics:
     Frequencies where Newton failed and the continuation restarted past them are reported as
     hbm_gaps (count), hbm_gap_first and hbm_gap_restart (where it took the branch up again, rad/s),
     with hbm_harmonics (H); a continuation that failed as a whole leaves
-    hbm_error (its message) and no curve.
+    hbm_error (its message; empty otherwise) and no curve.
     """
     from ..analysis import mhbm
 
     try:
         br = mhbm.continue_branch(joint, lo, hi, harmonics=harmonics, stability=stability, max_amplitude=50.0)
     except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        s.put("hbm_gaps", 1)
-        s.put("hbm_gap_first", lo, "rad/s")
-        s.put("hbm_harmonics", harmonics)
-        s.put("hbm_error", f"H = {harmonics} continuation failed: {str(exc)[:200]}")
+        continuation_scalars(s, harmonics, 1, lo, float("nan"), f"H = {harmonics} continuation failed: {str(exc)[:200]}")
         return None
-    s.put("hbm_gaps", len(br.gaps))
-    s.put("hbm_gap_first", br.gaps[0] if br.gaps else float("nan"), "rad/s")
-    s.put("hbm_gap_restart", br.restarts[0] if br.restarts else float("nan"), "rad/s")
-    s.put("hbm_harmonics", harmonics)
+    continuation_scalars(s, harmonics, len(br.gaps), br.gaps[0] if br.gaps else float("nan"),
+                         br.restarts[0] if br.restarts else float("nan"))
     return br
+
+
+def continuation_scalars(s: Scalars, harmonics: int = 0, gaps: int = 0, first: float = float("nan"),
+                         restart: float = float("nan"), error: str = "") -> None:
+    """The continuation's scalars, the same set for every case (no continuation: H = 0, no gaps), so that a
+    study's manifest has the same columns in the same order whichever case comes first."""
+    s.put("hbm_gaps", gaps)
+    s.put("hbm_gap_first", first, "rad/s")
+    s.put("hbm_gap_restart", restart, "rad/s")
+    s.put("hbm_harmonics", harmonics)
+    s.put("hbm_error", error)
 
 
 def multi_harmonic_rows(br, harmonics: int) -> dict[str, np.ndarray]:
@@ -405,6 +411,8 @@ class FrequencySweepKind(BatchedKind):
             if branch is None and s.values["jump"] and not case.hbm.harmonics:  # folds beside the refined jumps
                 branch = multi_harmonic_branch(joint, float(w[0]), float(w[-1]), FOLD_HARMONICS, s,
                                                stability=False)  # its gaps are the folds' caveat: recorded
+            elif not case.hbm.harmonics:
+                continuation_scalars(s)
             refine_jumps(case, joint, sweep, lane, None if branch is None else [f.omega for f in branch.folds], s)
         table = _concat(parts)
         table["curve"] = table["curve"].astype(str)
