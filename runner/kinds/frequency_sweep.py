@@ -250,7 +250,8 @@ def refine_jumps(case: "FrequencySweepStudy", joint: PendulumJoint, sweep: Frequ
     Scalars per sweep direction d (up: the upward sweep's jump, down: the downward's):
     jump_frequency_d (the bracket's middle; the grid's midpoint stays as jump_frequency_d_grid),
     jump_d_bracket_low / _high, jump_d_fold_mhbm (the nearest fold of the multi-harmonic
-    continuation) and jump_d_minus_fold, all in rad/s.
+    continuation) and jump_d_minus_fold, all in rad/s; jump_d_amplitude_on [rad], the branch's
+    amplitude at the bracket's end where it still exists (where the figure's jump arrow starts).
     """
     def col(a):
         return a.reshape(a.shape[0], -1)[:, lane]
@@ -263,14 +264,14 @@ def refine_jumps(case: "FrequencySweepStudy", joint: PendulumJoint, sweep: Frequ
     for d, direction in (("up", sweep.up), ("down", sweep.down)):
         amp, pair = col(direction.amplitude), pairs[d]
         s.put(f"jump_frequency_{d}_grid", s.values[f"jump_frequency_{d}"], "rad/s")
-        low = high = fold = float("nan")
+        low = high = fold = amp_on = float("nan")
         if pair is not None:
             on, off = pair
             state = direction.final_state.reshape(w.size, 2, -1)[on, :, lane]
             edge = float(w[-1] if off > on else w[0])
             br = refine_jump(joint, state, float(w[on]), float(w[off]), float(amp[on]), float(amp[off]),
                              case.jump_resolution, spec.steps_per_period, limit=edge)
-            low, high = br.low, br.high
+            low, high, amp_on = br.low, br.high, br.amplitude_on
             s.put(f"jump_frequency_{d}", br.middle, "rad/s")
             step = float(w[1] - w[0])
             near = [f for f in folds or [] if abs(f - br.middle) <= 2 * step]  # a fold of this jump, not another
@@ -279,6 +280,7 @@ def refine_jumps(case: "FrequencySweepStudy", joint: PendulumJoint, sweep: Frequ
         s.put(f"jump_{d}_bracket_low", low, "rad/s")
         s.put(f"jump_{d}_bracket_high", high, "rad/s")
         s.put(f"jump_{d}_fold_mhbm", fold, "rad/s")
+        s.put(f"jump_{d}_amplitude_on", amp_on, "rad")  # the branch's amplitude where it was last found
         s.put(f"jump_{d}_minus_fold", 0.5 * (low + high) - fold, "rad/s")
 
 
@@ -306,21 +308,31 @@ def multi_harmonic_branch(joint: PendulumJoint, lo: float, hi: float, harmonics:
     """The continued branch, or None; a failure never discards the finished time-domain sweep.
 
     Frequencies where Newton failed and the continuation restarted past them are reported as
-    hbm_gaps (count) and hbm_gap_first (rad/s); a continuation that failed as a whole leaves
-    hbm_error (its message) and no curve.
+    hbm_gaps (count), hbm_gap_first and hbm_gap_restart (where it took the branch up again, rad/s),
+    with hbm_harmonics (H); a continuation that failed as a whole leaves
+    hbm_error (its message; empty otherwise) and no curve.
     """
     from ..analysis import mhbm
 
     try:
         br = mhbm.continue_branch(joint, lo, hi, harmonics=harmonics, stability=stability, max_amplitude=50.0)
     except (RuntimeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        s.put("hbm_gaps", 1)
-        s.put("hbm_gap_first", lo, "rad/s")
-        s.put("hbm_error", f"H = {harmonics} continuation failed: {str(exc)[:200]}")
+        continuation_scalars(s, harmonics, 1, lo, float("nan"), f"H = {harmonics} continuation failed: {str(exc)[:200]}")
         return None
-    s.put("hbm_gaps", len(br.gaps))
-    s.put("hbm_gap_first", br.gaps[0] if br.gaps else float("nan"), "rad/s")
+    continuation_scalars(s, harmonics, len(br.gaps), br.gaps[0] if br.gaps else float("nan"),
+                         br.restarts[0] if br.restarts else float("nan"))
     return br
+
+
+def continuation_scalars(s: Scalars, harmonics: int = 0, gaps: int = 0, first: float = float("nan"),
+                         restart: float = float("nan"), error: str = "") -> None:
+    """The continuation's scalars, the same set for every case (no continuation: H = 0, no gaps), so that a
+    study's manifest has the same columns in the same order whichever case comes first."""
+    s.put("hbm_gaps", gaps)
+    s.put("hbm_gap_first", first, "rad/s")
+    s.put("hbm_gap_restart", restart, "rad/s")
+    s.put("hbm_harmonics", harmonics)
+    s.put("hbm_error", error)
 
 
 def multi_harmonic_rows(br, harmonics: int) -> dict[str, np.ndarray]:
@@ -390,8 +402,10 @@ class FrequencySweepKind(BatchedKind):
                 parts.append(multi_harmonic_rows(branch, case.hbm.harmonics))
         if case.refine_jumps:
             if branch is None and s.values["jump"] and not case.hbm.harmonics:  # folds beside the refined jumps
-                branch = multi_harmonic_branch(joint, float(w[0]), float(w[-1]), FOLD_HARMONICS, Scalars(),
-                                               stability=False)
+                branch = multi_harmonic_branch(joint, float(w[0]), float(w[-1]), FOLD_HARMONICS, s,
+                                               stability=False)  # its gaps are the folds' caveat: recorded
+            elif not case.hbm.harmonics:
+                continuation_scalars(s)
             refine_jumps(case, joint, sweep, lane, None if branch is None else [f.omega for f in branch.folds], s)
         table = _concat(parts)
         table["curve"] = table["curve"].astype(str)
