@@ -155,9 +155,6 @@ def test_frequency_sweep_against_the_one_term_folds_and_the_exact_orbits(fsweep)
         assert at["first_harmonic"].item() == pytest.approx(first_harmonic(p, w, **DUFFING), rel=1e-4)
 
 
-@pytest.mark.xfail(strict=True, reason="runner/analysis/forced/jumps.py keeps a bracket end set by a probe from a "
-                   "state half a grid step away (Newton correction above SHOOT_REACH) and never probes it again from "
-                   "the nearby carried orbit: the upward jump stops at 1.6871, 0.006 below the fold (issue 13)")
 def test_frequency_sweep_jumps_at_the_exact_folds(fsweep):
     # each refined jump against the fold of the exact equation, found from the sweep's last orbit on the branch
     # before it, within the bracket plus RK4's shift of the fold (test_jump_refinement: 1e-4 at 64 steps)

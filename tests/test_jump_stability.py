@@ -61,9 +61,6 @@ def test_the_lower_branch_is_stable_from_the_grid_point_down_to_the_fold(branch)
     assert abs(p[0]) < 1.0  # still the small-amplitude orbit (the resonant one swings past 1.1 rad)
 
 
-@pytest.mark.xfail(strict=True, reason="runner/analysis/forced/jumps.py: a bisection probe that fails from a state "
-                   "half a grid step away (Newton correction above SHOOT_REACH) fixes the far end for good; it is "
-                   "never probed again from the nearby carried orbit (issue 13)")
 def test_the_refined_downward_jump_reaches_the_lower_fold(branch):
     low_fold = min(f.omega for f in branch.folds)
     hb = mhbm.HarmonicBalance(JOINT, 5)

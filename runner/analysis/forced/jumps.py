@@ -103,15 +103,19 @@ def refine_jump(joint: PendulumJoint, state_on: np.ndarray, omega_on: float, ome
                 break
             state, amp_on = found
             on, off, tested_off, extended = off, off + width, False, extended + 1
-            if (off - edge) * np.sign(width) > 0:  # the branch goes on to the grid's end: no jump inside
-                off = float("nan")
-                break
+            if (off - edge) * np.sign(width) > 0:  # not past the grid's end; at it, no jump inside the grid
+                if abs(edge - on) <= resolution:
+                    off = float("nan")
+                    break
+                off = edge
             continue
         mid = 0.5 * (on + off)
         found = probe(mid)
         if found is not None:
             on, (state, amp_on) = mid, found
         else:
-            off, tested_off = mid, True
+            # a failed probe far from the carried orbit may only mean Newton's step was too long (past
+            # SHOOT_REACH): off counts as tested only when it was probed from within the resolution
+            off, tested_off = mid, abs(mid - on) <= resolution
         steps += 1
     return JumpBracket(on=on, off=off, amplitude_on=amp_on, steps=steps)
