@@ -75,6 +75,6 @@ def execute(tasks: list[CaseTask], store: StudyStore, opts: RunOptions,
         close = getattr(records, "close", None)
         if close is not None:
             close()  # stops the executor's workers if the loop ended early
-    if outcome.interrupted:
-        store.remove_dead_temporaries()
+    # workers stopped mid-write (Ctrl-C, or the pool's other workers killed after one crashed) leave temporaries
+    store.remove_dead_temporaries()
     return outcome
