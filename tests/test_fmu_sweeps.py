@@ -226,6 +226,9 @@ def test_cjoint_run_backend_fmu_gives_the_native_manifest(fmus, write_study, tmp
         for col in ("amplitude_max_up", "amplitude_max_down", "jump_frequency_up", "jump_frequency_down"):
             np.testing.assert_allclose(fmu[col], nat[col], rtol=1e-6)
         assert np.isfinite(nat["jump_frequency_up"]).all() and np.isfinite(nat["jump_frequency_down"]).all()
+        # the refinement past the grid is native shooting: the FMU case says so, the native one has nothing to say
+        assert fmu["jump_refinement_note"].str.contains("native RK4 shooting").all()
+        assert "jump_refinement_note" not in nat
 
 
 COMPARISON = """\

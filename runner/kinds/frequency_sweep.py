@@ -368,6 +368,8 @@ class FrequencySweepKind(BatchedKind):
                 result = self._result(case, joint, sweep, lane)
                 if fmu_periods.is_fmu(backend) and spec.shoot:
                     result.scalars["shoot_note"] = fmu_periods.SHOOT_NOTE
+                if fmu_periods.is_fmu(backend) and case.refine_jumps:
+                    result.scalars["jump_refinement_note"] = fmu_periods.JUMP_NOTE
                 out.append(result)
             except Exception as exc:
                 out.append(exc)

@@ -42,6 +42,10 @@ LYAPUNOV_NOTE = ("an FMU gives no tangent dynamics (no directional derivatives i
 FLOQUET_NOTE = "exponent from Floquet multipliers of the FMU's period map by central differences (no tangent dynamics)"
 FD_FLOQUET = "floquet (finite differences)"  # the lyapunov_method of such an exponent
 SHOOT_NOTE = "Newton shooting needs the tangent dynamics, which an FMU does not give: settled by integration only"
+# a refined jump bisects in w with Newton shooting: on an FMU sweep that part runs on the native RK4 of the same
+# joint, from the FMU's carried state; the grid jumps (jump_frequency_*_grid) are the FMU's own
+JUMP_NOTE = ("jumps refined past the grid by native RK4 shooting from the FMU sweep's carried state (an FMU gives "
+             "no tangent dynamics); jump_frequency_*_grid are the FMU's own")
 
 
 def lyapunov_note(estimate) -> str:
