@@ -12,7 +12,8 @@ from typing import Any
 def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *,
         overrides: Mapping[str, Any] | None = None, backend: str | None = None, executor: str = "local",
         workers: int | None = None, scheduler: str | None = None, force: bool = False, progress: bool = True,
-        report: bool = True, reference_dir: str | os.PathLike[str] | None = None, **dotted: Any):
+        report: bool = True, reference_dir: str | os.PathLike[str] | None = None,
+        report_dir: str | os.PathLike[str] | None = None, **dotted: Any):
     """Run one study file into ``out/<study name>/`` and return its summary (``.folder`` is the study folder).
 
     Overrides are the command line's ``--set``: dotted keys in ``overrides`` or as keyword
@@ -25,6 +26,11 @@ def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *
         >>> s.ok, s.failed, s.folder                                         # doctest: +SKIP
         (1, 0, PosixPath('results/fig4_2_linear_tau2'))
 
+    ``out`` may be an object store URL (``"s3://bucket/prefix"``, docs/cluster.md): then the
+    results go there, and the plots and reports to a local copy in ``report_dir`` (default
+    results/<protocol>/<bucket>/<prefix>; ``report=False``: no copy, no plots, no reports);
+    ``.local_copy`` of the summary is that copy.
+
     Cases whose results are stored with the same inputs are reused unless ``force``.
     Writes report.html and the results folder's index.html unless ``report=False``
     (``reference_dir``: the claims files, default results/reference/ of the project).
@@ -33,6 +39,7 @@ def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *
     an interrupted run keeps the finished cases and raises KeyboardInterrupt.
     """
     from runner.execution import RunOptions
+    from runner.locations import check_executor, default_report_dir, is_url, out_location
     from runner.paths import REFERENCE_DIR
     from runner.preflight import load_checked_studies
     from runner.run import run_study
@@ -45,18 +52,23 @@ def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *
         raise ValueError("workers must be >= 1")
     values = {**dict(overrides or {}), **{key.replace("__", "."): value for key, value in dotted.items()}}
     reference = Path(reference_dir) if reference_dir is not None else REFERENCE_DIR
+    out = out_location(os.fspath(out))  # a local folder or a supported URL; OutLocationError otherwise
+    check_executor(out, executor, workers or os.cpu_count())
+    local = None
+    if is_url(out) and report:
+        local = Path(report_dir) if report_dir is not None else default_report_dir(out)
     # the checks of `cjoint run`: a bad study, backend or claims file stops the run before anything is written
     study = load_checked_studies([path], dict(_override(key, value) for key, value in values.items()), backend,
-                                 reference, Path(out))[0]
+                                 reference, out)[0]
     opts = RunOptions(executor=executor, workers=workers or os.cpu_count(), scheduler=scheduler, force=force,
                       backend=backend, progress=progress)
-    summary = run_study(study, Path(out), opts)
+    summary = run_study(study, out, opts, local)
     if summary.interrupted:
         raise KeyboardInterrupt(f"{summary.line()}: finished cases are kept; run again to resume")
     if report:
         from runner.report import write_reports
 
-        write_reports(Path(out), reference)
+        write_reports(local or out, reference)
     if summary.failed:
         warnings.warn(f"{summary.failed} of {summary.cases} cases of {summary.name} failed; their errors are in "
                       f"the 'error' column of cjoint.load({str(summary.folder)!r})", RuntimeWarning, stacklevel=2)

@@ -114,12 +114,7 @@ def study_units(study_dir: Path | str) -> dict[str, dict[str, str]]:
 
     The case files of one study share their columns' units (each case file also keeps them in
     its own field metadata, which stays the authority)."""
-    store = study_store(study_dir)
-    cases: dict[str, str] = {}
-    for path in sorted((store.dir / "cases").glob("case-*.parquet")):
-        for name, unit in _units(pq.read_schema(path)).items():
-            cases.setdefault(name, unit)
-    return {"manifest": _units(pq.read_schema(store.manifest_path)), "cases": cases}
+    return study_store(study_dir).units()
 
 
 def case_numbers(study_dir: Path | str) -> list[int]:

@@ -12,7 +12,7 @@ from typing import Any, Iterable
 
 
 def load_checked_studies(targets: Iterable[Path], overrides: dict[str, Any], backend: str | None,
-                         reference_dir: Path, out: Path) -> list:
+                         reference_dir: Path, out: Path | str) -> list:
     """Load and validate the study files, then check backends, output folders and claims files.
 
     Raises ``StudyError`` (or the kinds' ``UnsupportedBackend``) on the first problem found.
@@ -23,7 +23,7 @@ def load_checked_studies(targets: Iterable[Path], overrides: dict[str, Any], bac
 
     studies = load_studies(list(targets), overrides)
     check_backends(studies, backend)  # every kind runs on the backend asked for
-    check_outputs(studies, Path(out))
+    check_outputs(studies, out)
     for study in studies:  # a broken claims file stops the run before anything is written, like a broken study
         if study.spec.reference:
             claims_of_study(study.name, study.spec.reference, reference_dir,
@@ -31,20 +31,49 @@ def load_checked_studies(targets: Iterable[Path], overrides: dict[str, Any], bac
     return studies
 
 
-def check_outputs(studies, out: Path) -> None:
-    """Every study's folder can be written: its name is not reserved, no symlink is in the way (exit 2 first)."""
-    from .store import StoreError, StudyStore
+def check_outputs(studies, out: Path | str) -> None:
+    """Every study's folder can be written: its name is not reserved, no symlink is in the way (exit 2 first).
+
+    ``out`` is a local folder or an object store URL (``runner.locations.out_location``); for a URL,
+    the store must answer (credentials, endpoint, bucket) before anything runs."""
+    from .locations import OutLocationError, is_url, out_location
+    from .store import StoreError, open_store
     from .study import StudyError
     from .study.problems import Problem
 
+    try:
+        out = out_location(out) if isinstance(out, str) else Path(out)
+    except OutLocationError as exc:
+        raise StudyError([Problem("--out", None, "", str(exc))]) from None
+    if is_url(out):
+        problem = _unreachable(out)
+        if problem:
+            raise StudyError([Problem("--out", None, "", problem)])
     problems = []
     for study in studies:
         try:
-            StudyStore(out, study.name).check_layout()
+            open_store(out, study.name).check_layout()
         except StoreError as exc:
             problems.append(Problem(*_key_line(study, "name"), "name", str(exc)))
     if problems:
         raise StudyError(problems)
+
+
+def _unreachable(url: str) -> str | None:
+    """Why the object store of ``url`` cannot be listed (no credentials, no endpoint, no bucket), or None."""
+    from .locations import IN_PROCESS, protocol_of
+    from .object_store import url_filesystem
+
+    if protocol_of(url) in IN_PROCESS:
+        return None
+    try:
+        fs, path = url_filesystem(url)
+        fs.ls(path.split("/", 1)[0])
+    except FileNotFoundError:
+        return f"{url}: the bucket does not exist (create it first; cjoint does not create buckets)"
+    except Exception as exc:  # noqa: BLE001 - credentials, network, permissions: said, not raised
+        return f"{url}: the object store does not answer: {type(exc).__name__}: {exc}"
+    return None
 
 
 def _key_line(study, key: str) -> tuple[str, int | None]:

@@ -12,16 +12,17 @@ from .execution import FAULT_ENV, CaseTask, Outcome, RunOptions, case_key, execu
 from .execution.records import MANIFEST_COLUMNS, MANIFEST_UNITS
 from .progress import study_progress
 from .provenance import now, provenance
-from .store import StoredStudy, StudyStore
+from .locations import is_url
+from .store import StoredStudy, StudyStore, open_store
 from .study import Study
-from .frames import UNITS_NAME, study_units
+from .frames import UNITS_NAME
 from .study.flatten import column_types, flatten
 
 
 @dataclass
 class StudySummary:
     name: str
-    folder: Path
+    folder: Path | str  # the study folder, or its URL in an object store
     cases: int
     ok: int
     failed: int
@@ -29,6 +30,7 @@ class StudySummary:
     wall_time_s: float
     plots: list[Path]
     interrupted: bool = False
+    local_copy: Path | None = None  # a URL run's local copy of the study, where its plots are
 
     def line(self) -> str:
         state = "INTERRUPTED" if self.interrupted else ("ok" if self.failed == 0 else "FAILED CASES")
@@ -37,7 +39,7 @@ class StudySummary:
                 f"{self.wall_time_s:.1f} s -> {self.folder} [{state}]")
 
 
-def build_tasks(study: Study, root: Path, backend: str | None) -> tuple[list[CaseTask], list[dict], dict[str, str]]:
+def build_tasks(study: Study, root: Path | str, backend: str | None) -> tuple[list[CaseTask], list[dict], dict[str, str]]:
     from .kinds import get_kind
 
     kind = get_kind(study.kind)
@@ -59,23 +61,26 @@ def _say(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 
 
-def run_study(study: Study, root: Path, opts: RunOptions) -> StudySummary:
-    """Run a study into ``root/<name>`` holding the folder's lock (a second run into it waits)."""
-    store = StudyStore(root, study.name)
+def run_study(study: Study, root: Path | str, opts: RunOptions, local_copy: Path | None = None) -> StudySummary:
+    """Run a study into ``root/<name>`` holding the folder's lock (a second run into it waits).
+
+    ``root`` is a local folder or an object store URL (``runner.locations``). For a URL the
+    plots are drawn in a local copy of the study under ``local_copy`` (none without it)."""
+    store = open_store(root, study.name)
     lock = store.lock(on_wait=_say)
     try:
-        return _run_locked(study, store, opts)
+        return _run_locked(study, store, opts, local_copy)
     finally:
         lock.release()
 
 
-def _run_locked(study: Study, store: StudyStore, opts: RunOptions) -> StudySummary:
+def _run_locked(study: Study, store: StudyStore, opts: RunOptions, local_copy: Path | None) -> StudySummary:
     import time
 
     start_wall, started = time.perf_counter(), now()
-    root = store.root
+    remote = is_url(store.root)
     store.prepare()
-    tasks, params, units = build_tasks(study, root, opts.backend)
+    tasks, params, units = build_tasks(study, store.root, opts.backend)
     with study_progress(study.name, len(tasks), opts.progress) as advance:
         outcome: Outcome = execute(tasks, store, opts, on_record=advance)
     records = _manifest_records(outcome, params, units)
@@ -84,24 +89,56 @@ def _run_locked(study: Study, store: StudyStore, opts: RunOptions) -> StudySumma
             "swept": swept, "points": study.points, "reference": study.spec.reference}
     columns = [*MANIFEST_COLUMNS, *dict.fromkeys(k for p in params for k in p)]  # for a manifest without rows
     store.write_manifest(records, units, meta, columns, types=column_types(study.cases))
-    store.write_json(UNITS_NAME, study_units(store.dir))
-    plots: list[Path] = []
-    if not outcome.interrupted:
-        from .plotting import plot_study
+    store.write_json(UNITS_NAME, store.units())
 
-        try:
-            plots = plot_study(study.kind, StoredStudy.open(store))
-            (store.dir / "plot_error.json").unlink(missing_ok=True)  # a stale error of an earlier run
-        except Exception as exc:  # a failed plot must not lose the computed results
-            store.write_json("plot_error.json", {"error": f"{type(exc).__name__}: {exc}"})
-    finished = now()
-    store.write_json("provenance.json", provenance(study.path, study.content_hash, started, finished, {
-        "study": study.name, "kind": study.kind, "overrides": study.overrides, "executor": opts.executor,
-        "workers": opts.workers, "backend": opts.backend or "per study file", "cases": len(tasks),
-        "cases_run": outcome.ran, "cases_reused": outcome.skipped, "interrupted": outcome.interrupted,
-        **_fmu_checksums(study, opts.backend)}))
-    return StudySummary(study.name, store.dir, len(tasks), outcome.ok, outcome.failed, outcome.skipped,
-                        time.perf_counter() - start_wall, plots, outcome.interrupted)
+    def write_provenance() -> None:
+        store.write_json("provenance.json", provenance(study.path, study.content_hash, started, now(), {
+            "study": study.name, "kind": study.kind, "overrides": study.overrides, "executor": opts.executor,
+            "workers": opts.workers, "backend": opts.backend or "per study file", "cases": len(tasks),
+            "cases_run": outcome.ran, "cases_reused": outcome.skipped, "interrupted": outcome.interrupted,
+            "store": {"location": str(store.location if remote else Path(store.location).resolve()),
+                      "mode": outcome.store_mode, "why": outcome.store_mode_reason},
+            **_fmu_checksums(study, opts.backend)}))
+
+    plots: list[Path] = []
+    copy = None
+    if remote:  # the results are complete in the store; then the local copy, where the plots are drawn
+        write_provenance()
+        if local_copy is not None and not outcome.interrupted:
+            copy, plots = _plots_in_local_copy(study, store, Path(local_copy))
+    else:
+        if not outcome.interrupted:
+            plots = _plots(study, store)
+        write_provenance()
+    return StudySummary(study.name, store.location, len(tasks), outcome.ok, outcome.failed, outcome.skipped,
+                        time.perf_counter() - start_wall, plots, outcome.interrupted,
+                        copy.dir if copy is not None else None)
+
+
+def _plots(study: Study, store: StudyStore) -> list[Path]:
+    """The kind's figures, drawn from the stored results; a failed plot is written down, the results stay."""
+    from .plotting import plot_study
+
+    try:
+        plots = plot_study(study.kind, StoredStudy.open(store))
+        store.remove_file("plot_error.json")  # a stale error of an earlier run
+        return plots
+    except Exception as exc:  # a failed plot must not lose the computed results
+        store.write_json("plot_error.json", {"error": f"{type(exc).__name__}: {exc}"})
+        return []
+
+
+def _plots_in_local_copy(study: Study, remote: StudyStore, root: Path) -> tuple[StudyStore, list[Path]]:
+    """Copy a URL study into ``root/<name>`` and draw its plots there (holding that folder's lock)."""
+    from .object_store import mirror_study
+
+    local = StudyStore(root, remote.name)
+    lock = local.lock(on_wait=_say)
+    try:
+        mirror_study(remote, local)
+        return local, _plots(study, local)
+    finally:
+        lock.release()
 
 
 def _fmu_checksums(study: Study, backend: str | None) -> dict[str, Any]:

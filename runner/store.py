@@ -56,8 +56,12 @@ def _atomic_parquet(table: pa.Table, path: Path) -> None:
 
     Dictionary encoding only for non-float columns: series of floats rarely repeat, and trying
     the dictionary first made a typical case file 18 % larger and its write 7 % slower."""
-    dictionary = [f.name for f in table.schema if not pa.types.is_floating(f.type)]
-    atomic_write(path, lambda tmp: pq.write_table(table, tmp, compression="zstd", use_dictionary=dictionary))
+    atomic_write(path, lambda tmp: pq.write_table(table, tmp, **parquet_options(table)))
+
+
+def parquet_options(table: pa.Table) -> dict[str, Any]:
+    """The writer options of every results file (local or in an object store: the same bytes)."""
+    return {"compression": "zstd", "use_dictionary": [f.name for f in table.schema if not pa.types.is_floating(f.type)]}
 
 
 def _column_table(columns: dict[str, np.ndarray], units: dict[str, str], meta: dict[str, Any]) -> pa.Table:
@@ -84,15 +88,46 @@ class StudyStore:
 
     # -- paths ----------------------------------------------------------------------------
     def case_path(self, index: int) -> Path:
-        return self.dir / "cases" / f"case-{index:04d}.parquet"
+        return self._join("cases", f"case-{index:04d}.parquet")
 
     @property
     def manifest_path(self) -> Path:
-        return self.dir / "cases.parquet"
+        return self._join("cases.parquet")
 
     @property
     def plots_dir(self) -> Path:
-        return self.dir / "plots"
+        return self._join("plots")
+
+    @property
+    def location(self) -> Path | str:
+        """The study folder as a user names it (a path here, a URL for an object store)."""
+        return self.dir
+
+    # -- the file operations; ``runner.object_store.UrlStudyStore`` has the same on fsspec ------
+    def _join(self, *parts: str) -> Path:
+        return self.dir.joinpath(*parts)
+
+    def _exists(self, path: Path) -> bool:
+        return path.exists()
+
+    def _write_table(self, table: pa.Table, path: Path) -> None:
+        _atomic_parquet(table, path)
+
+    def _write_bytes(self, path: Path, data: bytes) -> None:
+        atomic_write_bytes(_inside(self.dir, path), data)
+
+    def _read_table(self, path: Path) -> pa.Table:
+        return pq.read_table(path)
+
+    def _read_schema(self, path: Path) -> pa.Schema:
+        return pq.read_schema(path)
+
+    def _remove(self, path: Path) -> None:
+        path.unlink(missing_ok=True)
+
+    def case_files(self) -> list[Path]:
+        """The stored case files, in order of their names."""
+        return sorted(self._join("cases").glob("case-*.parquet"))
 
     def check_layout(self) -> None:
         """Refuse a reserved study name and symbolic links where the study's files go (before anything is written)."""
@@ -136,20 +171,23 @@ class StudyStore:
         table = _column_table(cols, units, {})
         meta = {**meta, DIGEST_KEY: table_digest(table)}
         table = table.replace_schema_metadata({META_KEY: json.dumps(meta, default=str).encode()})
-        _atomic_parquet(table, path)
+        self._write_table(table, path)
         return path
+
+    def has_case(self, index: int) -> bool:
+        return self._exists(self.case_path(index))
 
     def remove_case(self, index: int) -> None:
         """Remove a case's file (its case failed this time: an older result must not pass for this run's)."""
-        self.case_path(index).unlink(missing_ok=True)
+        self._remove(self.case_path(index))
 
     def case_meta(self, index: int) -> dict[str, Any] | None:
         """The metadata of a stored case, or None when there is no readable file (reads the footer only)."""
         path = self.case_path(index)
-        if not path.exists():
+        if not self._exists(path):
             return None
         try:
-            raw = pq.read_schema(path).metadata or {}
+            raw = self._read_schema(path).metadata or {}
             return json.loads(raw[META_KEY])
         except Exception:  # unreadable or foreign file: treat as absent, it will be rewritten
             return None
@@ -161,7 +199,7 @@ class StudyStore:
         if not meta or (key is not None and meta.get("key") != key) or not meta.get(DIGEST_KEY):
             return None
         try:
-            table = pq.read_table(self.case_path(index))
+            table = self._read_table(self.case_path(index))
         except Exception:  # damaged pages: run again
             return None
         return meta if table_digest(table) == meta[DIGEST_KEY] else None
@@ -170,7 +208,7 @@ class StudyStore:
         """A case's columns and units; with ``verify``, a file whose content does not match its recorded
         digest raises ``StoreError`` (files written before digests were recorded are read as they are)."""
         path = self.case_path(index)
-        table = pq.read_table(path)
+        table = self._read_table(path)
         if verify:
             digest = json.loads((table.schema.metadata or {}).get(META_KEY, b"{}")).get(DIGEST_KEY)
             if digest and table_digest(table) != digest:
@@ -197,26 +235,48 @@ class StudyStore:
             fields.append(pa.field(name, arr.type, metadata={b"unit": unit.encode()} if unit else None))
             arrays.append(arr)
         table = pa.Table.from_arrays(arrays, schema=pa.schema(fields, metadata={META_KEY: json.dumps(meta, default=str).encode()}))
-        _atomic_parquet(table, self.manifest_path)
+        self._write_table(table, self.manifest_path)
         return self.manifest_path
 
     def read_manifest(self) -> pd.DataFrame:
-        if not self.manifest_path.exists():
+        if not self._exists(self.manifest_path):
             raise StoreError(f"no manifest at {self.manifest_path}: run the study first")
-        return pq.read_table(self.manifest_path).to_pandas()
+        return self._read_table(self.manifest_path).to_pandas()
 
     def manifest_units(self) -> dict[str, str]:
-        schema = pq.read_schema(self.manifest_path)
+        schema = self._read_schema(self.manifest_path)
         return {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in schema}
 
     def manifest_meta(self) -> dict[str, Any]:
-        raw = pq.read_schema(self.manifest_path).metadata or {}
+        raw = self._read_schema(self.manifest_path).metadata or {}
         return json.loads(raw.get(META_KEY, b"{}"))
 
+    def units(self) -> dict[str, dict[str, str]]:
+        """``{"manifest": {column: unit}, "cases": {column: unit}}`` (columns that have a unit), for units.json.
+
+        The case files of one study share their columns' units (each case file also keeps them in
+        its own field metadata, which stays the authority)."""
+        cases: dict[str, str] = {}
+        for path in self.case_files():
+            for name, unit in _field_units(self._read_schema(path)).items():
+                cases.setdefault(name, unit)
+        return {"manifest": _field_units(self._read_schema(self.manifest_path)), "cases": cases}
+
     def write_json(self, filename: str, data: dict[str, Any]) -> Path:
-        path = _inside(self.dir, self.dir / filename)
-        atomic_write_bytes(path, (json.dumps(data, indent=2, default=str) + "\n").encode())
+        path = self._join(filename)
+        self._write_bytes(path, (json.dumps(data, indent=2, default=str) + "\n").encode())
         return path
+
+    def write_file(self, filename: str, data: bytes) -> None:
+        self._write_bytes(self._join(filename), data)
+
+    def read_bytes(self, filename: str) -> bytes | None:
+        """A file of the study folder (e.g. provenance.json), or None when there is none."""
+        path = self._join(filename)
+        return path.read_bytes() if path.is_file() else None
+
+    def remove_file(self, filename: str) -> None:
+        self._remove(self._join(filename))
 
     def plot_path(self, filename: str) -> Path:
         return _inside(self.dir, self.plots_dir / filename)
@@ -227,12 +287,12 @@ class StudyStore:
 
         The bytes must be a readable case file of this store's format: a truncated or foreign
         transfer is refused instead of being stored under a final name."""
-        path = _inside(self.dir, self.case_path(index))
+        path = self.case_path(index)
         try:
             pq.ParquetFile(pa.BufferReader(data)).schema_arrow.metadata[META_KEY]
         except Exception as exc:
             raise StoreError(f"case {index}: the returned bytes are not a case file ({type(exc).__name__}: {exc})") from None
-        atomic_write_bytes(path, data)
+        self._write_bytes(path, data)
         return path
 
 
@@ -250,7 +310,7 @@ class StoredStudy:
 
     def ok_cases(self) -> Iterable[tuple[dict[str, Any], pd.DataFrame, dict[str, str]]]:
         for _, row in self.manifest[self.manifest["status"] == "ok"].iterrows():
-            if self.store.case_path(int(row["case"])).exists():
+            if self.store.has_case(int(row["case"])):
                 frame, units = self.store.read_case(int(row["case"]))
                 yield row.to_dict(), frame, units
 
@@ -259,6 +319,23 @@ class StoredStudy:
         if not swept:
             return self.meta.get("study", "case")
         return ", ".join(f"{k.split('.')[-1]}={_short(row.get(k))}" for k in swept)
+
+
+def _field_units(schema: pa.Schema) -> dict[str, str]:
+    """column -> unit from Parquet field metadata (columns without a unit are left out)."""
+    return {f.name: unit for f in schema if (unit := (f.metadata or {}).get(b"unit", b"").decode())}
+
+
+def open_store(root: Path | str, name: str) -> StudyStore:
+    """The store of study ``name`` under ``root``: a local folder, or an object store for a URL root
+    (``runner.locations``; a task's root is a string, a URL or a local path)."""
+    from .locations import is_url
+
+    if is_url(root):
+        from .object_store import UrlStudyStore
+
+        return UrlStudyStore(root, name)
+    return StudyStore(Path(root), name)
 
 
 def _short(value: Any) -> str:

@@ -17,7 +17,13 @@ def register(sub) -> None:
                                    "succeeded, 1 when some case failed (a failed reference claim is a finding "
                                    "shown in the report, not an error).")
     p.add_argument("targets", nargs="+", type=Path, metavar="STUDY.yaml|DIR", help="study files or folders")
-    p.add_argument("--out", type=Path, default=Path("results"), help="results folder (default: results/)")
+    p.add_argument("--out", type=_out, default=Path("results"), metavar="DIR|URL",
+                   help="results folder (default: results/), or an object store URL: s3://BUCKET/PREFIX (needs "
+                        "s3fs; credentials and endpoint from the AWS variables, e.g. AWS_ENDPOINT_URL), gs://, "
+                        "az://, memory:// (docs/cluster.md)")
+    p.add_argument("--report-dir", type=Path, default=None, metavar="DIR",
+                   help="with a URL --out: the local folder that gets a copy of the results, the plots and the "
+                        "reports (default: results/<protocol>/<bucket>/<prefix>); --no-report: none of them")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
                    help="override a study value, e.g. --set model.damping='22 N*mm*s/rad' (repeatable)")
     p.add_argument("--backend", choices=["native", "fmu", "fmu_py"], default=None,
@@ -44,6 +50,18 @@ def register(sub) -> None:
     p.set_defaults(handler=handle)
 
 
+def _out(text: str):
+    """--out: a local folder or a supported URL; anything else URL-like is refused (exit 2)."""
+    import argparse
+
+    from ..locations import OutLocationError, out_location
+
+    try:
+        return out_location(text)
+    except OutLocationError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def handle(args) -> int:
     """Ctrl-C at any moment stops the run with exit 130, finished cases kept (``interrupt_guard``)."""
     from ..interrupts import interrupt_guard
@@ -66,6 +84,17 @@ def _handle(args) -> int:
         raise StudyError([Problem("--update-baseline", None, "--set/--backend",
                                   "the baseline is the study files as they stand (CI re-runs them): drop --set and "
                                   "--backend")])
+    from ..locations import OutLocationError, check_executor, default_report_dir, is_url
+
+    remote = is_url(args.out)
+    try:
+        check_executor(args.out, args.executor, args.workers or os.cpu_count())
+    except OutLocationError as exc:
+        raise StudyError([Problem("--out", None, "", str(exc))]) from None
+    if remote and args.update_baseline and args.no_report:
+        raise StudyError([Problem("--update-baseline", None, "--no-report", "with a URL --out the baseline is "
+                                  "taken from the local copy, which --no-report leaves out")])
+    local = None if not remote or args.no_report else (args.report_dir or default_report_dir(args.out))
     overrides = dict(parse_override(o) for o in args.overrides)
     studies = load_checked_studies(args.targets, overrides, args.backend, args.reference, args.out)
     opts = RunOptions(executor=args.executor, workers=args.workers or os.cpu_count(), scheduler=args.scheduler,
@@ -75,7 +104,7 @@ def _handle(args) -> int:
     summaries = []
     begin_run([len(study.cases) for study in studies])
     for study in studies:
-        summary = run_study(study, args.out, opts)
+        summary = run_study(study, args.out, opts, local)
         summaries.append((study, summary))
         print(finished_line(summary.line()), flush=True)
         if summary.interrupted:
@@ -84,15 +113,17 @@ def _handle(args) -> int:
         if summary.failed:
             worst = 1
     if not args.no_report:
-        _report(args.out, args.reference)
+        _report(local or args.out, args.reference)
     if args.update_baseline:
         from ..regression.baseline import BaselineEntry, update_baseline
 
         entries = [BaselineEntry(study.name, study.path, summary.wall_time_s, summary.failed)
                    for study, summary in summaries]
-        for message in update_baseline(args.out, entries, args.baseline):
+        for message in update_baseline(local or args.out, entries, args.baseline):
             print(message)
-    print(f"results in {args.out.resolve()}")
+    print(f"results in {args.out if remote else args.out.resolve()}")
+    if local is not None:
+        print(f"local copy, plots and reports in {local.resolve()}")
     return worst
 
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 import os
 from typing import Callable, Iterator
 
+from ..locations import is_url
 from ..store import StudyStore
 from .chunks import chunked
 from .dask_cluster import run_dask, start_local_cluster
@@ -28,10 +29,11 @@ __all__ = ["EXECUTORS", "FAULT_ENV", "MANIFEST_COLUMNS", "VOLATILE_COLUMNS", "Ca
            "RunOptions", "case_key", "chunked", "execute", "forkserver_context", "run_chunk", "run_task",
            "start_local_cluster"]
 
-EXECUTORS: dict[str, Callable[[list[list[CaseTask]], RunOptions], Iterator[CaseRecord]]] = {
-    "local": lambda chunks, opts: run_local(chunks, opts.workers or os.cpu_count() or 1),
-    "dask": lambda chunks, opts: run_dask(chunks, opts.workers or os.cpu_count() or 1, opts.scheduler,
-                                          opts.store_mode),
+#: executor name -> (chunks, options, on_mode) -> records; ``on_mode(mode, why)`` is told the store mode it chose
+EXECUTORS: dict[str, Callable[[list[list[CaseTask]], RunOptions, Callable[[str, str], None]], Iterator[CaseRecord]]] = {
+    "local": lambda chunks, opts, on_mode: run_local(chunks, opts.workers or os.cpu_count() or 1),
+    "dask": lambda chunks, opts, on_mode: run_dask(chunks, opts.workers or os.cpu_count() or 1, opts.scheduler,
+                                                   opts.store_mode, on_mode),
 }
 
 
@@ -60,7 +62,14 @@ def execute(tasks: list[CaseTask], store: StudyStore, opts: RunOptions,
 
     workers = opts.workers or os.cpu_count() or 1
     chunks = chunked(todo, workers, bool(todo) and get_kind(todo[0].kind).batchable)
-    records = EXECUTORS[opts.executor](chunks, opts)
+    if opts.executor == "local":  # the local workers write where the client does
+        outcome.store_mode = "url" if is_url(store.root) else "shared"
+        outcome.store_mode_reason = f"local worker processes write into {store.location}"
+
+    def on_mode(mode: str, why: str) -> None:
+        outcome.store_mode, outcome.store_mode_reason = mode, why
+
+    records = EXECUTORS[opts.executor](chunks, opts, on_mode)
     try:
         for record in records:
             if not record.ok:

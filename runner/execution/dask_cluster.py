@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Iterator
+from typing import Callable, Iterator
 
 from .local_pool import forkserver_context
 from .records import CaseRecord
@@ -41,13 +41,14 @@ def start_local_cluster(workers: int):
 
 
 def run_dask(chunks: list[list[CaseTask]], workers: int, scheduler: str | None,
-             store_mode: str = "auto") -> Iterator[CaseRecord]:
+             store_mode: str = "auto", on_mode: Callable[[str, str], None] | None = None) -> Iterator[CaseRecord]:
     """Chunks as Dask tasks on a scheduler (``scheduler``) or on a LocalCluster the runner starts.
 
     Before the first case: the workers' environment is checked against the client's
     (``env_check``), the FMUs the cases need are shipped to them (``fmu_transfer``) and the
     store mode is chosen (``store_modes``: the workers write into the shared results folder,
-    or return each chunk's files to the client, which writes them)."""
+    or return each chunk's files to the client, which writes them; with a URL --out they write into
+    the object store); ``on_mode(mode, why)`` is told the mode chosen."""
     if not chunks:
         return
     try:
@@ -76,6 +77,8 @@ def run_dask(chunks: list[list[CaseTask]], workers: int, scheduler: str | None,
         upload_fmus(client, [t for c in chunks for t in c])
         mode, why = choose_mode(client, chunks[0][0].root, store_mode)
         print(f"dask: store mode {mode} ({why})", flush=True)
+        if on_mode is not None:
+            on_mode(mode, why)
         run = run_chunk if mode == "shared" else run_chunk_returning
         futures = client.map(guarded, [run] * len(chunks), [environment()] * len(chunks), chunks, pure=False)
         index = {f.key: c for f, c in zip(futures, chunks)}

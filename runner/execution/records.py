@@ -60,6 +60,8 @@ class Outcome:
     ran: int = 0
     skipped: int = 0
     interrupted: bool = False
+    store_mode: str | None = None  # who wrote the case files: shared | return | url (None: no case ran on Dask)
+    store_mode_reason: str = ""
 
     @property
     def failed(self) -> int:

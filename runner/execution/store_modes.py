@@ -1,6 +1,6 @@
 """Where a Dask worker's case files go: into the shared results folder, or back to the client.
 
-Two store modes, chosen per run:
+Three store modes, chosen per run:
 
 - ``shared``: the workers see the client's results folder (one machine, NFS, a cluster
   file system) and write each case's file there themselves, as the local executor does;
@@ -8,11 +8,15 @@ Two store modes, chosen per run:
   client's disk): a worker writes a chunk's case files into a scratch folder of its own,
   returns their bytes with the records as the chunk's one result, and the client writes
   the bytes under their final names. The bytes are the very file a shared-mode worker
-  would have written, so both modes store identical files.
+  would have written, so both modes store identical files;
+- ``url``: ``--out`` is an object store URL (``s3://``...): the workers write each case
+  there themselves, with their own credentials (``runner.object_store``).
 
 ``auto`` (the default) decides by probing rather than guessing: the client writes a
-token file with a random content into the results folder and every worker checks
-whether it reads that content at the same path.
+token file with a random content into the results folder (a token object under the URL)
+and every worker checks whether it reads that content at the same path. A worker that
+cannot read the URL (no credentials, another endpoint) makes it return mode: the client
+then writes the returned files into the object store.
 """
 
 from __future__ import annotations
@@ -23,12 +27,13 @@ import tempfile
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from ..store import StudyStore
+from ..locations import is_url
+from ..store import StudyStore, open_store
 from .records import CaseRecord
 from .tasks import CaseTask
 from .worker import run_chunk
 
-STORE_MODES = ("auto", "shared", "return")
+STORE_MODES = ("auto", "shared", "return")  # what --store-mode takes; a URL's "shared" is "url"
 PROBE_PREFIX = ".cjoint-probe-"
 
 
@@ -71,47 +76,60 @@ def store_returned(chunk: ReturnedChunk, tasks: list[CaseTask]) -> list[CaseReco
         task = by_index[record.case]
         data = chunk.files.get(record.case)
         if data is not None:
-            StudyStore(Path(task.root), task.study).write_case_bytes(record.case, data)
+            open_store(task.root, task.study).write_case_bytes(record.case, data)
         elif record.ok:
             record.status, record.error = "failed", "the worker returned no case file"
     return chunk.records
 
 
-def _sees_token(path: str, token: str) -> bool:
-    """On a worker: whether ``path`` holds ``token`` (the client's probe file)."""
+def _sees_token(root: str, name: str, token: str) -> bool:
+    """On a worker: whether ``root/name`` holds ``token`` (the client's probe file or object)."""
     try:
-        return Path(path).read_text() == token
-    except OSError:
+        if is_url(root):
+            from ..object_store import url_filesystem
+
+            fs, base = url_filesystem(root)
+            return fs.cat_file(f"{base}/{name}") == token.encode()
+        return (Path(root) / name).read_text() == token
+    except Exception:  # noqa: BLE001 - unreadable for any reason (no file, no credentials, no package): blind
         return False
 
 
 def probe_shared(client, root: str) -> dict[str, bool]:
     """Whether each connected worker sees the results folder ``root`` (the path exactly as the
-    tasks name it: a relative path means the workers' own working folder).
+    tasks name it: a relative path means the workers' own working folder; a URL as the workers'
+    credentials and endpoint resolve it).
 
     The client writes a token file with random content into ``root``; each worker reads it."""
-    folder = Path(root)
-    folder.mkdir(parents=True, exist_ok=True)
     token = secrets.token_hex(16)
     name = f"{PROBE_PREFIX}{token[:12]}"
-    probe = folder / name
-    probe.write_text(token)
+    if is_url(root):
+        from ..object_store import url_filesystem
+
+        fs, base = url_filesystem(root)
+        write, remove = (lambda: fs.pipe_file(f"{base}/{name}", token.encode())), (lambda: fs.rm_file(f"{base}/{name}"))
+    else:
+        folder = Path(root)
+        folder.mkdir(parents=True, exist_ok=True)
+        write, remove = (lambda: (folder / name).write_text(token)), (lambda: (folder / name).unlink(missing_ok=True))
+    write()
     try:
-        return client.run(_sees_token, str(Path(root) / name), token)
+        return client.run(_sees_token, root, name, token)
     finally:
-        probe.unlink(missing_ok=True)
+        remove()
 
 
 def choose_mode(client, root: str, requested: str) -> tuple[str, str]:
     """The store mode of a run and why: ``requested`` unless it is ``auto``, then by probing."""
     if requested not in STORE_MODES:
         raise ValueError(f"unknown store mode {requested!r}; known: {', '.join(STORE_MODES)}")
+    direct = "url" if is_url(root) else "shared"  # the workers write themselves
     if requested != "auto":
-        return requested, "as asked by --store-mode"
+        return (direct if requested == "shared" else requested), "as asked by --store-mode"
     seen = probe_shared(client, root)
     blind = sorted(addr for addr, ok in seen.items() if not ok)
     if not blind:
-        return "shared", f"all {len(seen)} workers see {root}"
+        return direct, f"all {len(seen)} workers {'write to' if is_url(root) else 'see'} {root}"
     return "return", f"{len(blind)} of {len(seen)} workers do not see {root}"
 
 
@@ -124,7 +142,7 @@ def check_shared(records: list[CaseRecord], tasks: list[CaseTask]) -> list[CaseR
     by_index = {t.index: t for t in tasks}
     for record in records:
         task = by_index[record.case]
-        if record.ok and not StudyStore(Path(task.root), task.study).case_path(record.case).exists():
+        if record.ok and not open_store(task.root, task.study).has_case(record.case):
             record.status = "failed"
             record.error = "the worker wrote the case file where this process cannot see it (use --store-mode return)"
     return records

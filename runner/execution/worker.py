@@ -8,11 +8,10 @@ from __future__ import annotations
 
 import time
 import traceback
-from pathlib import Path
 from typing import Any
 
 from ..backends.base import CaseTimeout, DivergenceError, time_limit
-from ..store import StudyStore
+from ..store import StudyStore, open_store
 from .faults import inject_fault
 from .records import CaseRecord
 from .tasks import CaseTask
@@ -77,7 +76,7 @@ def _finish(task: CaseTask, result: Any, wall: float) -> CaseRecord:
     try:
         if isinstance(result, Exception):
             raise result
-        store = StudyStore(Path(task.root), task.study)
+        store = open_store(task.root, task.study)
         meta = {"case": task.index, "key": task.key, "study": task.study, "kind": task.kind,
                 "scalars": result.scalars, "scalar_units": result.scalar_units}
         traj = result.trajectory
