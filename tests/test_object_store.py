@@ -1,0 +1,310 @@
+"""`cjoint run --out s3://...`: results written into an object store (a moto S3 server started here).
+
+What is shown: the case files in the bucket are byte for byte those of a local run, the
+manifest, units.json and provenance are there (the provenance says store mode ``url`` and
+where), a second run reuses every case, a damaged object is found by its digest and run
+again, the lock object keeps two runs apart and is broken only when stale, the plots and
+reports go to a local copy, and URL-like --out values that are not supported are refused
+before anything is written. The moto server runs in this process on 127.0.0.1 and a random
+port; the S3 client finds it through AWS_ENDPOINT_URL, as a user's would find MinIO or Ceph.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+from runner.cli import main
+from runner.execution import VOLATILE_COLUMNS
+from runner.locations import OutLocationError, out_location
+
+ROOT = Path(__file__).resolve().parent.parent
+STUDY = """\
+name: s3sweep
+kind: free_vibration
+model:
+  inertia: 1.0
+  damping: 0.05
+  torque: {law: polynomial, a: 1.0, y: 0.5}
+initial: {theta: 1.0}
+simulation: {t_end: 2, dt: 0.02}
+sweep:
+  parameters:
+    model.torque.y: [0.5, 1.0, 2.0]
+"""
+CASES = [f"case-{i:04d}.parquet" for i in range(3)]
+AWS_ENV = {"AWS_ACCESS_KEY_ID": "testing", "AWS_SECRET_ACCESS_KEY": "testing", "AWS_DEFAULT_REGION": "us-east-1"}
+
+
+@pytest.fixture(scope="module")
+def s3_server():
+    """A moto S3 server on 127.0.0.1 (random port) and the environment that points S3 clients at it."""
+    pytest.importorskip("moto.server", reason="moto[server] is not installed (pip install 'moto[server]')")
+    pytest.importorskip("s3fs", reason="s3fs is not installed (pip install s3fs)")
+    from moto.server import ThreadedMotoServer
+
+    server = ThreadedMotoServer(ip_address="127.0.0.1", port=0, verbose=False)
+    server.start()
+    host, port = server.get_host_and_port()
+    yield {**AWS_ENV, "AWS_ENDPOINT_URL": f"http://{host}:{port}"}
+    server.stop()
+
+
+@pytest.fixture
+def s3(s3_server, monkeypatch, request):
+    """A fresh bucket; this process's S3 clients pointed at the server. Returns (s3fs filesystem, bucket)."""
+    import s3fs
+
+    for name in ("AWS_PROFILE", "AWS_SESSION_TOKEN", "AWS_ENDPOINT_URL_S3"):
+        monkeypatch.delenv(name, raising=False)
+    for name, value in s3_server.items():
+        monkeypatch.setenv(name, value)
+    monkeypatch.setenv("AWS_CONFIG_FILE", os.devnull)
+    monkeypatch.setenv("AWS_SHARED_CREDENTIALS_FILE", os.devnull)
+    s3fs.S3FileSystem.clear_instance_cache()  # an instance made before these variables would not see them
+    fs = s3fs.S3FileSystem(use_listings_cache=False)
+    bucket = "b-" + request.node.name.lower().replace("_", "-")[:50]
+    fs.mkdir(bucket)
+    yield fs, bucket
+    s3fs.S3FileSystem.clear_instance_cache()
+
+
+def run(*args: str) -> int:
+    """`cjoint run` in this process; one worker, so the cases run here too (no worker process to configure)."""
+    return main(["run", *args, "-q", "--workers", "1"])
+
+
+def manifest(data: bytes) -> pd.DataFrame:
+    return pq.read_table(pa.BufferReader(data)).to_pandas().drop(columns=list(VOLATILE_COLUMNS))
+
+
+def test_an_s3_run_stores_what_a_local_run_does_and_resumes_from_the_bucket(s3, write_study, tmp_path, capsys):
+    fs, bucket = s3
+    study = write_study(STUDY)
+    assert run(str(study), "--out", str(tmp_path / "local"), "--no-report") == 0
+    assert run(str(study), "--out", f"s3://{bucket}/runs/a", "--report-dir", str(tmp_path / "copy")) == 0
+    printed = capsys.readouterr().out
+    assert f"-> s3://{bucket}/runs/a/s3sweep [ok]" in printed
+    local, remote = tmp_path / "local" / "s3sweep", f"{bucket}/runs/a/s3sweep"
+    assert sorted(fs.ls(f"{remote}/cases", detail=False)) == [f"{remote}/cases/{n}" for n in CASES]
+    for name in CASES:  # the Parquet bytes themselves, not only the values
+        assert fs.cat_file(f"{remote}/cases/{name}") == (local / "cases" / name).read_bytes(), name
+    pd.testing.assert_frame_equal(manifest(fs.cat_file(f"{remote}/cases.parquet")),
+                                  manifest((local / "cases.parquet").read_bytes()))
+    assert json.loads(fs.cat_file(f"{remote}/units.json")) == json.loads((local / "units.json").read_text())
+    prov = json.loads(fs.cat_file(f"{remote}/provenance.json"))
+    assert prov["store"]["mode"] == "url" and prov["store"]["location"] == f"s3://{remote}"
+    assert json.loads((local / "provenance.json").read_text())["store"] == {
+        "mode": "shared", "location": str(local.resolve()), "why": f"local worker processes write into {local}"}
+    assert not fs.exists(f"{remote}/.cjoint.lock")  # released
+    assert not list(Path.cwd().glob("s3:*")), "a URL must never become a local folder"
+    copy = tmp_path / "copy" / "s3sweep"  # the local copy: the same files, and the plots and reports
+    assert [(copy / "cases" / n).read_bytes() for n in CASES] == [(local / "cases" / n).read_bytes() for n in CASES]
+    assert (copy / "plots" / "free_vibration.png").stat().st_size > 0
+    assert (copy / "report.html").is_file() and (tmp_path / "copy" / "index.html").is_file()
+    assert not fs.exists(f"{remote}/plots") and not fs.exists(f"{remote}/report.html")
+
+    assert run(str(study), "--out", f"s3://{bucket}/runs/a", "--no-report") == 0
+    assert "3/3 cases ok, 0 failed, 3 reused" in capsys.readouterr().out
+    assert pq.read_table(pa.BufferReader(fs.cat_file(f"{remote}/cases.parquet"))).column("cached").to_pylist() \
+        == [True, True, True]
+
+
+def test_a_damaged_object_is_found_by_its_digest_and_run_again(s3, write_study, tmp_path, capsys):
+    fs, bucket = s3
+    study = write_study(STUDY)
+    out, remote = f"s3://{bucket}/p", f"{bucket}/p/s3sweep"
+    assert run(str(study), "--out", out, "--no-report") == 0
+    good = fs.cat_file(f"{remote}/cases/case-0001.parquet")
+    table = pq.read_table(pa.BufferReader(good))
+    theta = table.column("theta").to_numpy().copy()
+    theta[10] += 1e-9  # one value changed; footer, key and recorded digest intact: only the digest can tell
+    damaged = table.set_column(table.schema.get_field_index("theta"), table.schema.field("theta"), pa.array(theta))
+    sink = pa.BufferOutputStream()
+    pq.write_table(damaged.replace_schema_metadata(table.schema.metadata), sink, compression="zstd")
+    fs.pipe_file(f"{remote}/cases/case-0001.parquet", sink.getvalue().to_pybytes())
+    capsys.readouterr()
+    assert run(str(study), "--out", out, "--no-report") == 0
+    assert "3/3 cases ok, 0 failed, 2 reused" in capsys.readouterr().out
+    cached = pq.read_table(pa.BufferReader(fs.cat_file(f"{remote}/cases.parquet"))).column("cached").to_pylist()
+    assert cached == [True, False, True]
+    assert fs.cat_file(f"{remote}/cases/case-0001.parquet") == good
+
+
+# -- the lock object ---------------------------------------------------------------------------
+def lock_for(fs, path: str, **kw):
+    from runner.object_store import ObjectLock
+
+    return ObjectLock(fs, path, **{"poll_s": 0.05, "settle_s": 0.0, **kw})
+
+
+def test_a_held_lock_keeps_a_second_run_waiting_until_it_is_released(s3):
+    fs, bucket = s3
+    path = f"{bucket}/study/.cjoint.lock"
+    first = lock_for(fs, path).acquire()
+    said: list[str] = []
+    with pytest.raises(TimeoutError):
+        lock_for(fs, path).acquire(on_wait=said.append, timeout=0.3)
+    assert len(said) == 1 and f"pid {os.getpid()} on {socket.gethostname()}" in said[0]
+    first.release()
+    assert not fs.exists(path)
+    second = lock_for(fs, path).acquire(timeout=1)
+    assert json.loads(fs.cat_file(path))["owner"] == second.token
+    second.release()
+
+
+def test_the_conditional_create_lets_exactly_one_of_simultaneous_runs_hold_the_lock(s3):
+    fs, bucket = s3
+    path = f"{bucket}/race/.cjoint.lock"
+    locks = [lock_for(fs, path) for _ in range(8)]
+    start, won = threading.Barrier(len(locks)), []
+
+    def attempt(lock):
+        start.wait()
+        if lock._create():
+            won.append(lock)
+
+    threads = [threading.Thread(target=attempt, args=(lock,)) for lock in locks]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(won) == 1 and json.loads(fs.cat_file(path))["owner"] == won[0].token
+    late = lock_for(fs, path)  # the create is conditional: an existing lock object is never overwritten
+    assert not late._create() and json.loads(fs.cat_file(path))["owner"] == won[0].token
+
+
+def test_a_stale_lock_is_broken_a_live_one_never(s3):
+    fs, bucket = s3
+    path = f"{bucket}/stale/.cjoint.lock"
+    old = {"owner": "x", "pid": 1, "host": "elsewhere", "heartbeat": time.time() - 3600, "heartbeat_utc": "long ago"}
+    fs.pipe_file(path, json.dumps(old).encode())
+    said: list[str] = []
+    lock = lock_for(fs, path).acquire(on_wait=said.append, timeout=2)
+    assert "removing a stale lock" in said[0]
+    lock.release()
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()  # a pid of this host that is gone: its lock is stale at once, whatever its heartbeat
+    fs.pipe_file(path, json.dumps({**old, "pid": dead.pid, "host": socket.gethostname(),
+                                   "heartbeat": time.time()}).encode())
+    lock_for(fs, path).acquire(timeout=2).release()
+    fresh = {**old, "heartbeat": time.time()}  # another host, a recent heartbeat: alive
+    fs.pipe_file(path, json.dumps(fresh).encode())
+    with pytest.raises(TimeoutError):
+        lock_for(fs, path).acquire(timeout=0.3)
+    assert json.loads(fs.cat_file(path)) == fresh
+
+
+def test_the_holder_keeps_its_heartbeat_and_notices_a_takeover(s3, capsys):
+    fs, bucket = s3
+    path = f"{bucket}/beat/.cjoint.lock"
+    lock = lock_for(fs, path, heartbeat_s=0.1).acquire()
+    first = json.loads(fs.cat_file(path))["heartbeat"]
+    time.sleep(0.5)
+    assert json.loads(fs.cat_file(path))["heartbeat"] > first
+    other = {"owner": "other", "pid": 1, "host": "elsewhere", "heartbeat": time.time()}
+    fs.pipe_file(path, json.dumps(other).encode())  # another run took it over
+    time.sleep(0.5)
+    assert lock.lost and json.loads(fs.cat_file(path)) == other  # not overwritten by our heartbeat
+    lock.release()
+    assert json.loads(fs.cat_file(path)) == other  # not removed: it is not ours
+    assert "was taken over by another run" in capsys.readouterr().err
+
+
+# -- what --out accepts ------------------------------------------------------------------------
+@pytest.mark.parametrize("out, message", [
+    ("ftp://host/x", "looks like a URL but is not one"),
+    ("s3:bucket/x", "looks like a URL but is not one"),
+    ("s3://", "name a bucket"),
+    ("s3://bucket/../x", "'..' are not allowed"),
+])
+def test_unsupported_url_like_outs_are_refused_with_exit_2(out, message, write_study, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    study = write_study(STUDY)
+    with pytest.raises(SystemExit) as exit_:
+        main(["run", str(study), "--out", out, "-q"])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["study.yaml"]  # nothing written, no "s3:" folder
+
+
+def test_a_missing_filesystem_package_is_named(monkeypatch):
+    import runner.locations as locations
+
+    monkeypatch.setattr(locations, "find_spec", lambda name: None)
+    with pytest.raises(OutLocationError, match=r"needs the Python package 's3fs': pip install s3fs"):
+        out_location("s3://bucket/x")
+    with pytest.raises(OutLocationError, match=r"package 'gcsfs': pip install gcsfs"):
+        out_location("gs://bucket/x")
+    assert out_location("file:///tmp/x") == Path("/tmp/x")  # a local folder, with the local store's guarantees
+    assert out_location("C:results") == Path("C:results")  # a drive letter is no protocol
+
+
+def test_a_missing_package_stops_the_command_with_exit_2(write_study, tmp_path, capsys):
+    try:  # gcsfs is not a dependency of the tests: its absence is the case shown
+        import gcsfs  # noqa: F401
+        pytest.skip("gcsfs is installed here: the missing-package path is shown by the test above")
+    except ImportError:
+        pass
+    with pytest.raises(SystemExit) as exit_:
+        main(["run", str(write_study(STUDY)), "--out", "gs://bucket/x", "-q"])
+    assert exit_.value.code == 2 and "pip install gcsfs" in capsys.readouterr().err
+
+
+def test_a_memory_store_holds_the_local_bytes_and_refuses_worker_processes(write_study, tmp_path, capsys):
+    import fsspec
+
+    study = write_study(STUDY)
+    assert run(str(study), "--out", str(tmp_path / "local"), "--no-report") == 0
+    assert run(str(study), "--out", f"memory://{tmp_path.name}", "--no-report") == 0
+    fs = fsspec.filesystem("memory")
+    for name in CASES:
+        assert fs.cat_file(f"/{tmp_path.name}/s3sweep/cases/{name}") == \
+            (tmp_path / "local" / "s3sweep" / "cases" / name).read_bytes()
+    capsys.readouterr()
+    assert main(["run", str(study), "--out", "memory://m", "-q", "--workers", "2"]) == 2
+    assert "lives in this process only" in capsys.readouterr().err
+
+
+# -- worker processes and Dask writing into the bucket themselves --------------------------------
+def cli(env: dict[str, str], *args: str, cwd: Path) -> subprocess.CompletedProcess:
+    """`cjoint run` in a process of its own, so that its worker processes start with the S3 variables."""
+    env = {**{k: v for k, v in os.environ.items() if not k.startswith(("CJOINT_", "AWS_"))}, **env,
+           "PYTHONPATH": str(ROOT), "AWS_CONFIG_FILE": os.devnull, "AWS_SHARED_CREDENTIALS_FILE": os.devnull}
+    return subprocess.run([sys.executable, "-m", "runner.cli", "run", *args, "-q", "--no-report"], env=env, cwd=cwd,
+                          capture_output=True, text=True, timeout=600)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("executor", ["local", "dask"])
+def test_worker_processes_write_into_the_bucket_directly(executor, s3, s3_server, write_study, tmp_path):
+    if executor == "dask":
+        pytest.importorskip("distributed", reason="the dask extra is not installed")
+    fs, bucket = s3
+    study = write_study(STUDY)
+    assert cli(s3_server, str(study), "--out", str(tmp_path / "local"), "--workers", "1", cwd=tmp_path).returncode == 0
+    done = cli(s3_server, str(study), "--out", f"s3://{bucket}/w", "--executor", executor, "--workers", "2",
+               cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    remote = f"{bucket}/w/s3sweep"
+    for name in CASES:
+        assert fs.cat_file(f"{remote}/cases/{name}") == (tmp_path / "local" / "s3sweep" / "cases" / name).read_bytes()
+    store = json.loads(fs.cat_file(f"{remote}/provenance.json"))["store"]
+    assert store["mode"] == "url"
+    if executor == "dask":
+        assert f"dask: store mode url (all 2 workers write to s3://{bucket}/w)" in done.stdout
+    resumed = cli(s3_server, str(study), "--out", f"s3://{bucket}/w", "--executor", executor, "--workers", "2",
+                  cwd=tmp_path)
+    assert resumed.returncode == 0 and "3 reused" in resumed.stdout
