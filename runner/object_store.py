@@ -35,6 +35,9 @@ from .store import StudyStore, parquet_options, reserved_name_problem
 
 #: protocols without folders: nothing to create before writing (s3fs's makedirs would create a bucket)
 OBJECT_PROTOCOLS = {"s3", "s3a", "gs", "gcs", "az", "abfs"}
+#: protocols whose ``pipe_file(mode="create")`` is a conditional create (s3fs: ``If-None-Match: *``; memory:
+#: a check in this process); the others' lock falls back to create-then-verify
+CONDITIONAL_CREATE = {"s3", "s3a", "memory"}
 
 
 def url_filesystem(url: str):
@@ -121,7 +124,8 @@ class UrlStudyStore(StudyStore):
 
     def lock(self, on_wait=None) -> "ObjectLock":
         self.check_layout()
-        return ObjectLock(self.fs, self._join(LOCK_NAME), self.url(self._join(LOCK_NAME))).acquire(on_wait)
+        return ObjectLock(self.fs, self._join(LOCK_NAME), self.url(self._join(LOCK_NAME)),
+                          conditional=self.protocol in CONDITIONAL_CREATE).acquire(on_wait)
 
     def prepare(self) -> None:
         self.check_layout()
@@ -172,8 +176,9 @@ class ObjectLock:
     object is still this lock's, and if another run took it over (this one was stalled past
     ``stale_after_s``), it stops and sets ``lost``, and ``release`` says so.
 
-    Guarantees, honestly: with a store that honours conditional creates (AWS S3, moto, MinIO,
-    GCS with generation match) two runs never both create the lock. The stale rule is a
+    Guarantees, honestly: with a store that honours conditional creates (AWS S3 and moto; an
+    S3-compatible server only if it implements ``If-None-Match`` on PUT) two runs never both
+    create the lock; ``conditional`` is used for ``CONDITIONAL_CREATE`` protocols only. The stale rule is a
     judgement on time: clocks of the machines must agree to well within ``stale_after_s``, and
     a run frozen for longer than that (a suspended laptop) loses its lock to the next run. The
     takeover of a stale lock (read, judge, delete, create) is not atomic: two runs breaking the
@@ -182,9 +187,10 @@ class ObjectLock:
     narrows the window in which two simultaneous runs can both believe they hold it.
     """
 
-    def __init__(self, fs, path: str, url: str | None = None, *, heartbeat_s: float = HEARTBEAT_S,
+    def __init__(self, fs, path: str, url: str | None = None, *, conditional: bool = True,
+                 heartbeat_s: float = HEARTBEAT_S,
                  stale_after_s: float = STALE_AFTER_S, poll_s: float = POLL_S, settle_s: float = SETTLE_S):
-        self.fs, self.path, self.url = fs, path, url or path
+        self.fs, self.path, self.url, self.conditional = fs, path, url or path, conditional
         self.heartbeat_s, self.stale_after_s, self.poll_s, self.settle_s = heartbeat_s, stale_after_s, poll_s, settle_s
         self.token = secrets.token_hex(16)
         self.lost = False
@@ -217,20 +223,18 @@ class ObjectLock:
 
     def _create(self) -> bool:
         """Create the lock object if there is none; whether this lock now holds it."""
-        conditional = True
         try:
-            self.fs.pipe_file(self.path, self._body(), mode="create")
+            if self.conditional:
+                self.fs.pipe_file(self.path, self._body(), mode="create")
+            else:  # create-then-verify
+                if self.fs.exists(self.path):
+                    return False
+                self.fs.pipe_file(self.path, self._body())
+                time.sleep(self.settle_s)
         except FileExistsError:
             return False
-        except TypeError:  # a filesystem whose pipe_file has no mode: create-then-verify
-            conditional = False
-            if self.fs.exists(self.path):
-                return False
-            self.fs.pipe_file(self.path, self._body())
         except Exception as exc:
             raise StoreError(f"cannot create the lock {self.url}: {_reason(exc)}") from exc
-        if not conditional:
-            time.sleep(self.settle_s)
         held = self.holder()
         return bool(held) and held.get("owner") == self.token
 

@@ -18,6 +18,7 @@ import subprocess
 import sys
 import threading
 import time
+import uuid
 from pathlib import Path
 
 import pandas as pd
@@ -74,7 +75,7 @@ def s3(s3_server, monkeypatch, request):
     monkeypatch.setenv("AWS_SHARED_CREDENTIALS_FILE", os.devnull)
     s3fs.S3FileSystem.clear_instance_cache()  # an instance made before these variables would not see them
     fs = s3fs.S3FileSystem(use_listings_cache=False)
-    bucket = "b-" + request.node.name.lower().replace("_", "-")[:50]
+    bucket = f"b-{uuid.uuid4().hex[:20]}"
     fs.mkdir(bucket)
     yield fs, bucket
     s3fs.S3FileSystem.clear_instance_cache()
@@ -308,3 +309,48 @@ def test_worker_processes_write_into_the_bucket_directly(executor, s3, s3_server
     resumed = cli(s3_server, str(study), "--out", f"s3://{bucket}/w", "--executor", executor, "--workers", "2",
                   cwd=tmp_path)
     assert resumed.returncode == 0 and "3 reused" in resumed.stdout
+
+
+@pytest.mark.slow
+def test_dask_workers_that_cannot_reach_the_bucket_return_their_files_to_the_client(s3, write_study, monkeypatch,
+                                                                                       capsys):
+    """auto probes the URL as it does a folder: a worker whose S3 endpoint is another (here: a closed
+    port) cannot read the client's token object, so the client writes the returned files into the bucket."""
+    pytest.importorskip("distributed", reason="the dask extra is not installed")
+    from dask.distributed import LocalCluster
+
+    from runner.execution.dask_cluster import run_dask
+    from runner.run import build_tasks
+    from runner.study.load import load_study_text
+
+    fs, bucket = s3
+    good = os.environ["AWS_ENDPOINT_URL"]
+    closed = socket.socket()
+    closed.bind(("127.0.0.1", 0))  # bound, never listening: connections are refused at once
+    monkeypatch.setenv("AWS_ENDPOINT_URL", f"http://127.0.0.1:{closed.getsockname()[1]}")
+    monkeypatch.setenv("AWS_MAX_ATTEMPTS", "1")
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        monkeypatch.setenv("AWS_ENDPOINT_URL", good)  # the client's; the spawned worker keeps the other
+        study = load_study_text(STUDY)
+        url = f"s3://{bucket}/ret"
+        tasks, _, _ = build_tasks(study, url, None)
+        modes: list[tuple[str, str]] = []
+        records = list(run_dask([[t] for t in tasks], 1, cluster.scheduler_address, "auto",
+                                lambda mode, why: modes.append((mode, why))))
+    closed.close()
+    assert modes == [("return", f"1 of 1 workers do not see {url}")]
+    assert [r.status for r in sorted(records, key=lambda r: r.case)] == ["ok", "ok", "ok"]
+    assert sorted(fs.ls(f"{bucket}/ret/s3sweep/cases", detail=False)) == \
+        [f"{bucket}/ret/s3sweep/cases/{n}" for n in CASES]
+
+
+def test_without_conditional_creates_the_lock_is_created_then_verified(s3):
+    """The fallback for stores the runner does not trust with conditional creates (gs://, az://)."""
+    fs, bucket = s3
+    path = f"{bucket}/verify/.cjoint.lock"
+    first = lock_for(fs, path, conditional=False, settle_s=0.05).acquire(timeout=1)
+    with pytest.raises(TimeoutError):
+        lock_for(fs, path, conditional=False).acquire(timeout=0.3)
+    assert json.loads(fs.cat_file(path))["owner"] == first.token
+    first.release()
+    assert not fs.exists(path)

@@ -34,9 +34,9 @@ def register(sub) -> None:
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: CPU count)")
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (default: a LocalCluster)")
     p.add_argument("--store-mode", choices=["auto", "shared", "return"], default="auto",
-                   help="dask: workers write case files into --out (shared), or return them to this process, "
-                        "which writes them (return: for workers that cannot see --out); auto (default) probes "
-                        "whether the workers see --out")
+                   help="dask: workers write case files into --out (shared; with a URL --out: into the object "
+                        "store, mode url), or return them to this process, which writes them (return: for workers "
+                        "that cannot see --out); auto (default) probes whether the workers see --out")
     p.add_argument("--force", action="store_true", help="rerun every case, even those with matching results")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.add_argument("--no-report", action="store_true", help="do not write report.html and index.html")
