@@ -354,3 +354,22 @@ def test_without_conditional_creates_the_lock_is_created_then_verified(s3):
     assert json.loads(fs.cat_file(path))["owner"] == first.token
     first.release()
     assert not fs.exists(path)
+
+
+def test_cjoint_run_from_python_takes_a_url_and_draws_plots_and_reports_in_the_local_copy(write_study, tmp_path):
+    import cjoint
+    import fsspec
+
+    summary = cjoint.run(write_study(STUDY), out=f"memory://py-{tmp_path.name}", workers=1, progress=False,
+                         report_dir=tmp_path / "copy")
+    assert summary.ok == 3 and summary.folder == f"memory://py-{tmp_path.name}/s3sweep"
+    assert summary.local_copy == tmp_path / "copy" / "s3sweep"
+    assert (summary.local_copy / "report.html").is_file() and summary.plots
+    assert all(Path(p).is_relative_to(summary.local_copy) for p in summary.plots)
+    frame = cjoint.load(summary.local_copy)  # the copy is an ordinary study folder
+    assert frame.attrs["provenance"]["store"]["location"] == summary.folder
+    fs = fsspec.filesystem("memory")
+    assert fs.cat_file(f"/py-{tmp_path.name}/s3sweep/cases.parquet") == \
+        (summary.local_copy / "cases.parquet").read_bytes()
+    with pytest.raises(OutLocationError, match="not one this runner writes to"):
+        cjoint.run(write_study(STUDY), out="ftp://x/y", progress=False)
