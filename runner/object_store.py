@@ -38,6 +38,8 @@ OBJECT_PROTOCOLS = {"s3", "s3a", "gs", "gcs", "az", "abfs"}
 #: protocols whose ``pipe_file(mode="create")`` is a conditional create (s3fs: ``If-None-Match: *``; memory:
 #: a check in this process); the others' lock falls back to create-then-verify
 CONDITIONAL_CREATE = {"s3", "s3a", "memory"}
+BATCH = 64  # objects fetched concurrently (resume, units.json, the local copy)
+FOOTER_TAIL = 64 * 1024  # bytes read from a file's end for its footer (a case file's is a few kB)
 
 
 def url_filesystem(url: str):
@@ -49,6 +51,17 @@ def url_filesystem(url: str):
 
     fs, path = fsspec.core.url_to_fs(url, use_listings_cache=False)
     return fs, path.rstrip("/")
+
+
+def get(fs, path: str) -> bytes:
+    """An object's bytes in one request: a ranged GET from byte 0 (s3fs's plain ``cat_file`` sends a
+    HEAD first, and for an absent object a listing too)."""
+    return fs.cat_file(path, start=0)
+
+
+def get_many(fs, paths: list[str]) -> list[bytes | Exception]:
+    """Objects fetched concurrently, one ranged GET each; an absent one is its FileNotFoundError."""
+    return fs.cat_ranges(paths, [0] * len(paths), [None] * len(paths), on_error="return")
 
 
 def _reason(exc: BaseException) -> str:
@@ -95,7 +108,7 @@ class UrlStudyStore(StudyStore):
         self._write_bytes(path, sink.getvalue().to_pybytes())
 
     def _read_table(self, path: str) -> pa.Table:  # type: ignore[override]
-        return pq.read_table(pa.BufferReader(self.fs.cat_file(path)))  # one GET, not a GET per page
+        return pq.read_table(pa.BufferReader(get(self.fs, path)))  # one GET, not a GET per page
 
     def _read_schema(self, path: str) -> pa.Schema:  # type: ignore[override]
         with self.fs.open(path, "rb") as handle:  # the footer only (ranged reads)
@@ -112,7 +125,7 @@ class UrlStudyStore(StudyStore):
 
     def read_bytes(self, filename: str) -> bytes | None:
         try:
-            return self.fs.cat_file(self._join(filename))
+            return get(self.fs, self._join(filename))
         except FileNotFoundError:
             return None
 
@@ -138,18 +151,52 @@ class UrlStudyStore(StudyStore):
     def plot_path(self, filename: str):  # plots are drawn in the run's local copy (runner.run)
         raise StoreError(f"{self.location}: plots of an object store study are drawn in its local copy")
 
+    def _read_schemas(self, paths: list[str]) -> list[pa.Schema]:  # type: ignore[override]
+        """The footers of many files, ``BATCH`` at a time concurrently, one ranged GET each (the
+        file's last ``FOOTER_TAIL`` bytes; a larger footer is read as ``_read_schema`` does)."""
+        schemas = []
+        for start in range(0, len(paths), BATCH):
+            chunk = paths[start:start + BATCH]
+            tails = self.fs.cat_ranges(chunk, [-FOOTER_TAIL] * len(chunk), [None] * len(chunk))
+            for path, tail in zip(chunk, tails):
+                try:
+                    schemas.append(pq.read_schema(pa.BufferReader(tail)))
+                except Exception:  # noqa: BLE001 - a footer past the tail, or the GET failed: read it plainly
+                    schemas.append(self._read_schema(path))
+        return schemas
+
     def verified_case_meta(self, index: int, key: str | None = None) -> dict[str, Any] | None:
         """As ``StudyStore.verified_case_meta``, with one GET per case (the footer alone would be a second)."""
         try:
-            table = self._read_table(self.case_path(index))
-            meta = json.loads((table.schema.metadata or {})[b"cjoint"])
-        except Exception:  # absent, damaged, foreign: run again
+            return _verified(get(self.fs, self.case_path(index)), key)
+        except FileNotFoundError:
             return None
-        from .files import table_digest
 
-        if (key is not None and meta.get("key") != key) or not meta.get("digest"):
-            return None
-        return meta if table_digest(table) == meta["digest"] else None
+    def verified_metas(self, keys: dict[int, str]) -> dict[int, dict[str, Any]]:
+        """The cases that can be reused, their objects fetched ``BATCH`` at a time concurrently (a resume
+        of a large study would otherwise wait for one round trip per case)."""
+        indices, found = list(keys), {}
+        for start in range(0, len(indices), BATCH):
+            chunk = indices[start:start + BATCH]
+            for index, data in zip(chunk, get_many(self.fs, [self.case_path(i) for i in chunk])):
+                meta = _verified(data, keys[index]) if isinstance(data, bytes) else None  # absent: run
+                if meta:
+                    found[index] = meta
+        return found
+
+
+def _verified(data: bytes, key: str | None) -> dict[str, Any] | None:
+    """The metadata of a case file's bytes when its key is ``key`` and its content matches its digest."""
+    from .files import table_digest
+
+    try:
+        table = pq.read_table(pa.BufferReader(data))
+        meta = json.loads((table.schema.metadata or {})[b"cjoint"])
+    except Exception:  # noqa: BLE001 - damaged or foreign: run again
+        return None
+    if (key is not None and meta.get("key") != key) or not meta.get("digest"):
+        return None
+    return meta if table_digest(table) == meta["digest"] else None
 
 
 # -- the lock ----------------------------------------------------------------------------------
@@ -207,7 +254,7 @@ class ObjectLock:
     def holder(self) -> dict[str, Any] | None:
         """The lock object's content, or None when there is none (or it is unreadable: then {})."""
         try:
-            return json.loads(self.fs.cat_file(self.path))
+            return json.loads(get(self.fs, self.path))
         except FileNotFoundError:
             return None
         except (ValueError, OSError):
@@ -312,7 +359,7 @@ def _who(holder: dict[str, Any]) -> str:
     return f"cjoint run pid {holder.get('pid')} on {holder.get('host')} (heartbeat {holder.get('heartbeat_utc')})"
 
 
-def mirror_study(remote: UrlStudyStore, local: StudyStore, batch: int = 64) -> int:
+def mirror_study(remote: UrlStudyStore, local: StudyStore, batch: int = BATCH) -> int:
     """Copy a study's files from the object store into a local study folder (the plots and reports are
     drawn there, and local readers use it); returns how many case files were copied.
 
@@ -326,7 +373,9 @@ def mirror_study(remote: UrlStudyStore, local: StudyStore, batch: int = 64) -> i
             path.unlink(missing_ok=True)
     for start in range(0, len(names), batch):  # fsspec fetches a batch concurrently
         chunk = names[start:start + batch]
-        for path, data in remote.fs.cat(chunk, on_error="raise").items():
+        for path, data in zip(chunk, get_many(remote.fs, chunk)):
+            if isinstance(data, Exception):
+                raise StoreError(f"cannot copy {remote.url(path)}: {_reason(data)}")
             local.write_case_bytes(int(posixpath.basename(path)[5:-8]), data)
     for filename in ("cases.parquet", "provenance.json", "units.json"):
         data = remote.read_bytes(filename)

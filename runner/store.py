@@ -122,6 +122,9 @@ class StudyStore:
     def _read_schema(self, path: Path) -> pa.Schema:
         return pq.read_schema(path)
 
+    def _read_schemas(self, paths: list[Path]) -> list[pa.Schema]:
+        return [self._read_schema(p) for p in paths]
+
     def _remove(self, path: Path) -> None:
         path.unlink(missing_ok=True)
 
@@ -204,6 +207,10 @@ class StudyStore:
             return None
         return meta if table_digest(table) == meta[DIGEST_KEY] else None
 
+    def verified_metas(self, keys: dict[int, str]) -> dict[int, dict[str, Any]]:
+        """``verified_case_meta`` of many cases (case -> key): the metadata of those that can be reused."""
+        return {index: meta for index, key in keys.items() if (meta := self.verified_case_meta(index, key))}
+
     def read_case(self, index: int, verify: bool = False) -> tuple[pd.DataFrame, dict[str, str]]:
         """A case's columns and units; with ``verify``, a file whose content does not match its recorded
         digest raises ``StoreError`` (files written before digests were recorded are read as they are)."""
@@ -257,8 +264,8 @@ class StudyStore:
         The case files of one study share their columns' units (each case file also keeps them in
         its own field metadata, which stays the authority)."""
         cases: dict[str, str] = {}
-        for path in self.case_files():
-            for name, unit in _field_units(self._read_schema(path)).items():
+        for schema in self._read_schemas(self.case_files()):
+            for name, unit in _field_units(schema).items():
                 cases.setdefault(name, unit)
         return {"manifest": _field_units(self._read_schema(self.manifest_path)), "cases": cases}
 

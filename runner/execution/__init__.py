@@ -23,7 +23,7 @@ from .faults import FAULT_ENV
 from .local_pool import forkserver_context, run_local
 from .records import MANIFEST_COLUMNS, VOLATILE_COLUMNS, CaseRecord, Outcome
 from .tasks import CaseTask, RunOptions, case_key
-from .worker import cached_record, run_chunk, run_task
+from .worker import cached_record, reused_record, run_chunk, run_task
 
 __all__ = ["EXECUTORS", "FAULT_ENV", "MANIFEST_COLUMNS", "VOLATILE_COLUMNS", "CaseRecord", "CaseTask", "Outcome",
            "RunOptions", "case_key", "chunked", "execute", "forkserver_context", "run_chunk", "run_task",
@@ -47,8 +47,9 @@ def execute(tasks: list[CaseTask], store: StudyStore, opts: RunOptions,
     stops its workers and the temporary files of the stopped processes are removed."""
     outcome = Outcome()
     todo = []
+    reusable = {} if opts.force else store.verified_metas({t.index: t.key for t in tasks})
     for task in tasks:
-        cached = None if opts.force else cached_record(store, task)
+        cached = reused_record(task, reusable.get(task.index))
         if cached:
             outcome.records.append(cached)
             outcome.skipped += 1

@@ -101,7 +101,11 @@ def _is_expected(exc: Exception) -> bool:
 
 def cached_record(store: StudyStore, task: CaseTask) -> CaseRecord | None:
     """The record of a case whose stored file has this task's key and an intact content (reused, not run), or None."""
-    meta = store.verified_case_meta(task.index, task.key)
+    return reused_record(task, store.verified_case_meta(task.index, task.key))
+
+
+def reused_record(task: CaseTask, meta: dict[str, Any] | None) -> CaseRecord | None:
+    """The record of a reused case from its file's verified metadata (None: not reusable)."""
     if not meta:
         return None
     return CaseRecord(task.index, key=task.key, wall_time_s=0.0, cached=True, backend=ran_on(task),
