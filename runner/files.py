@@ -82,13 +82,13 @@ def remove_stale_temporaries(folder: Path, pids: set[int] | None = None) -> int:
         if match is None:
             continue
         pid = int(match.group(1))
-        if (pids is not None and pid in pids) or (pids is None and not _alive(pid)):
+        if (pids is not None and pid in pids) or (pids is None and not process_alive(pid)):
             tmp.unlink(missing_ok=True)
             removed += 1
     return removed
 
 
-def _alive(pid: int) -> bool:
+def process_alive(pid: int) -> bool:
     """Whether process ``pid`` exists and is not a zombie (a killed worker whose parent died too stays
     a zombie until something reaps it, and writes nothing any more)."""
     try:

@@ -20,18 +20,18 @@ import json
 import os
 import posixpath
 import socket
+import secrets
 import threading
 import time
-import secrets
 from dataclasses import dataclass
 from typing import Any, Callable
 
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .files import StoreError, _alive
+from .files import StoreError, process_alive, table_digest
 from .paths import LOCK_NAME
-from .store import StudyStore, parquet_options, reserved_name_problem
+from .store import DIGEST_KEY, META_KEY, StudyStore, parquet_options, reserved_name_problem
 
 #: protocols without folders: nothing to create before writing (s3fs's makedirs would create a bucket)
 OBJECT_PROTOCOLS = {"s3", "s3a", "gs", "gcs", "az", "abfs"}
@@ -111,8 +111,13 @@ class UrlStudyStore(StudyStore):
         return pq.read_table(pa.BufferReader(get(self.fs, path)))  # one GET, not a GET per page
 
     def _read_schema(self, path: str) -> pa.Schema:  # type: ignore[override]
-        with self.fs.open(path, "rb") as handle:  # the footer only (ranged reads)
-            return pq.read_schema(handle)
+        """The footer from the file's last ``FOOTER_TAIL`` bytes (one ranged GET), or from the whole file."""
+        try:
+            return pq.read_schema(pa.BufferReader(self.fs.cat_file(path, start=-FOOTER_TAIL)))
+        except FileNotFoundError:
+            raise
+        except Exception:  # noqa: BLE001 - a footer larger than the tail
+            return pq.read_schema(pa.BufferReader(get(self.fs, path)))
 
     def _remove(self, path: str) -> None:  # type: ignore[override]
         try:
@@ -187,16 +192,14 @@ class UrlStudyStore(StudyStore):
 
 def _verified(data: bytes, key: str | None) -> dict[str, Any] | None:
     """The metadata of a case file's bytes when its key is ``key`` and its content matches its digest."""
-    from .files import table_digest
-
     try:
         table = pq.read_table(pa.BufferReader(data))
-        meta = json.loads((table.schema.metadata or {})[b"cjoint"])
+        meta = json.loads((table.schema.metadata or {})[META_KEY])
     except Exception:  # noqa: BLE001 - damaged or foreign: run again
         return None
-    if (key is not None and meta.get("key") != key) or not meta.get("digest"):
+    if (key is not None and meta.get("key") != key) or not meta.get(DIGEST_KEY):
         return None
-    return meta if table_digest(table) == meta["digest"] else None
+    return meta if table_digest(table) == meta[DIGEST_KEY] else None
 
 
 # -- the lock ----------------------------------------------------------------------------------
@@ -229,7 +232,10 @@ class ObjectLock:
     judgement on time: clocks of the machines must agree to well within ``stale_after_s``, and
     a run frozen for longer than that (a suspended laptop) loses its lock to the next run. The
     takeover of a stale lock (read, judge, delete, create) is not atomic: two runs breaking the
-    same stale lock at once are arbitrated again by the conditional create. With a filesystem
+    same stale lock at once are arbitrated again by the conditional create. A heartbeat's
+    check-then-rewrite is not atomic either: a takeover in the instant between its read and its
+    write is overwritten, and then the other run's next heartbeat finds the lock not its own
+    and that run warns instead. With a filesystem
     without conditional creates, create-then-verify (write, wait ``settle_s``, read back) only
     narrows the window in which two simultaneous runs can both believe they hold it.
     """
@@ -266,7 +272,7 @@ class ObjectLock:
             return True
         pid = holder.get("pid")
         return holder.get("host") == socket.gethostname() and isinstance(pid, int) and pid != os.getpid() \
-            and not _alive(pid)
+            and not process_alive(pid)
 
     def _create(self) -> bool:
         """Create the lock object if there is none; whether this lock now holds it."""

@@ -210,17 +210,26 @@ def test_a_stale_lock_is_broken_a_live_one_never(s3):
 def test_the_holder_keeps_its_heartbeat_and_notices_a_takeover(s3, capsys):
     fs, bucket = s3
     path = f"{bucket}/beat/.cjoint.lock"
-    lock = lock_for(fs, path, heartbeat_s=0.1).acquire()
+    lock = lock_for(fs, path, heartbeat_s=0.5).acquire()
     first = json.loads(fs.cat_file(path))["heartbeat"]
-    time.sleep(0.5)
-    assert json.loads(fs.cat_file(path))["heartbeat"] > first
+    assert until(lambda: json.loads(fs.cat_file(path))["heartbeat"] > first)  # a beat has just been written
     other = {"owner": "other", "pid": 1, "host": "elsewhere", "heartbeat": time.time()}
-    fs.pipe_file(path, json.dumps(other).encode())  # another run took it over
-    time.sleep(0.5)
-    assert lock.lost and json.loads(fs.cat_file(path)) == other  # not overwritten by our heartbeat
+    fs.pipe_file(path, json.dumps(other).encode())  # another run takes it over, well before the next beat
+    assert until(lambda: lock.lost)
+    assert json.loads(fs.cat_file(path)) == other  # not overwritten by our heartbeat
     lock.release()
     assert json.loads(fs.cat_file(path)) == other  # not removed: it is not ours
     assert "was taken over by another run" in capsys.readouterr().err
+
+
+def until(condition, timeout: float = 10.0) -> bool:
+    """Whether ``condition()`` becomes true within ``timeout`` seconds (polled; the machine may be busy)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(0.02)
+    return False
 
 
 # -- what --out accepts ------------------------------------------------------------------------
