@@ -59,7 +59,7 @@ def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *
         local = Path(report_dir) if report_dir is not None else default_report_dir(out)
     # the checks of `cjoint run`: a bad study, backend or claims file stops the run before anything is written
     study = load_checked_studies([path], dict(_override(key, value) for key, value in values.items()), backend,
-                                 reference, out)[0]
+                                 reference, out, local)[0]
     opts = RunOptions(executor=executor, workers=workers or os.cpu_count(), scheduler=scheduler, force=force,
                       backend=backend, progress=progress)
     summary = run_study(study, out, opts, local)
@@ -71,7 +71,7 @@ def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *
         write_reports(local or out, reference)
     if summary.failed:
         warnings.warn(f"{summary.failed} of {summary.cases} cases of {summary.name} failed; their errors are in "
-                      f"the 'error' column of cjoint.load({str(summary.folder)!r})", RuntimeWarning, stacklevel=2)
+                      f"the 'error' column of cjoint.load({str(summary.local_copy or summary.folder)!r})", RuntimeWarning, stacklevel=2)
     return summary
 
 

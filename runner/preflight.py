@@ -12,8 +12,11 @@ from typing import Any, Iterable
 
 
 def load_checked_studies(targets: Iterable[Path], overrides: dict[str, Any], backend: str | None,
-                         reference_dir: Path, out: Path | str) -> list:
+                         reference_dir: Path, out: Path | str, local_copy: Path | None = None) -> list:
     """Load and validate the study files, then check backends, output folders and claims files.
+
+    ``out`` is a results folder or an object store URL; ``local_copy`` the local folder a URL
+    run copies its results into for plots and reports.
 
     Raises ``StudyError`` (or the kinds' ``UnsupportedBackend``) on the first problem found.
     """
@@ -24,6 +27,8 @@ def load_checked_studies(targets: Iterable[Path], overrides: dict[str, Any], bac
     studies = load_studies(list(targets), overrides)
     check_backends(studies, backend)  # every kind runs on the backend asked for
     check_outputs(studies, out)
+    if local_copy is not None:  # a URL run's local copy: checked like a results folder
+        check_outputs(studies, Path(local_copy))
     for study in studies:  # a broken claims file stops the run before anything is written, like a broken study
         if study.spec.reference:
             claims_of_study(study.name, study.spec.reference, reference_dir,

@@ -39,7 +39,8 @@ def register(sub) -> None:
                         "that cannot see --out); auto (default) probes whether the workers see --out")
     p.add_argument("--force", action="store_true", help="rerun every case, even those with matching results")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
-    p.add_argument("--no-report", action="store_true", help="do not write report.html and index.html")
+    p.add_argument("--no-report", action="store_true",
+                   help="do not write report.html and index.html (with a URL --out: no local copy and no plots either)")
     p.add_argument("--reference", type=Path, default=REFERENCE_DIR, metavar="DIR",
                    help="folder of the reference claims files (default: results/reference/ of the project)")
     p.add_argument("--update-baseline", action="store_true",
@@ -96,7 +97,7 @@ def _handle(args) -> int:
                                   "taken from the local copy, which --no-report leaves out")])
     local = None if not remote or args.no_report else (args.report_dir or default_report_dir(args.out))
     overrides = dict(parse_override(o) for o in args.overrides)
-    studies = load_checked_studies(args.targets, overrides, args.backend, args.reference, args.out)
+    studies = load_checked_studies(args.targets, overrides, args.backend, args.reference, args.out, local)
     opts = RunOptions(executor=args.executor, workers=args.workers or os.cpu_count(), scheduler=args.scheduler,
                       force=args.force or args.update_baseline, backend=args.backend, progress=not args.quiet,
                       store_mode=args.store_mode)

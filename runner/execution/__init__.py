@@ -23,7 +23,7 @@ from .faults import FAULT_ENV
 from .local_pool import forkserver_context, run_local
 from .records import MANIFEST_COLUMNS, VOLATILE_COLUMNS, CaseRecord, Outcome
 from .tasks import CaseTask, RunOptions, case_key
-from .worker import cached_record, reused_record, run_chunk, run_task
+from .worker import reused_record, run_chunk, run_task
 
 __all__ = ["EXECUTORS", "FAULT_ENV", "MANIFEST_COLUMNS", "VOLATILE_COLUMNS", "CaseRecord", "CaseTask", "Outcome",
            "RunOptions", "case_key", "chunked", "execute", "forkserver_context", "run_chunk", "run_task",

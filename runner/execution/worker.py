@@ -11,7 +11,7 @@ import traceback
 from typing import Any
 
 from ..backends.base import CaseTimeout, DivergenceError, time_limit
-from ..store import StudyStore, open_store
+from ..store import open_store
 from .faults import inject_fault
 from .records import CaseRecord
 from .tasks import CaseTask
@@ -99,13 +99,9 @@ def _is_expected(exc: Exception) -> bool:
     return isinstance(exc, (DivergenceError, CaseTimeout, ModelParameterError))
 
 
-def cached_record(store: StudyStore, task: CaseTask) -> CaseRecord | None:
-    """The record of a case whose stored file has this task's key and an intact content (reused, not run), or None."""
-    return reused_record(task, store.verified_case_meta(task.index, task.key))
-
-
 def reused_record(task: CaseTask, meta: dict[str, Any] | None) -> CaseRecord | None:
-    """The record of a reused case from its file's verified metadata (None: not reusable)."""
+    """The record of a case reused, not run, from its stored file's verified metadata
+    (``StudyStore.verified_metas``: this task's key, an intact content), or None."""
     if not meta:
         return None
     return CaseRecord(task.index, key=task.key, wall_time_s=0.0, cached=True, backend=ran_on(task),
