@@ -274,7 +274,7 @@ def test_a_missing_package_stops_the_command_with_exit_2(write_study, tmp_path, 
 
 
 def test_a_memory_store_holds_the_local_bytes_and_refuses_worker_processes(write_study, tmp_path, capsys):
-    import fsspec
+    fsspec = pytest.importorskip("fsspec", reason="fsspec is not installed (it comes with s3fs)")
 
     study = write_study(STUDY)
     assert run(str(study), "--out", str(tmp_path / "local"), "--no-report") == 0
@@ -367,7 +367,8 @@ def test_without_conditional_creates_the_lock_is_created_then_verified(s3):
 
 def test_cjoint_run_from_python_takes_a_url_and_draws_plots_and_reports_in_the_local_copy(write_study, tmp_path):
     import cjoint
-    import fsspec
+
+    fsspec = pytest.importorskip("fsspec", reason="fsspec is not installed (it comes with s3fs)")
 
     summary = cjoint.run(write_study(STUDY), out=f"memory://py-{tmp_path.name}", workers=1, progress=False,
                          report_dir=tmp_path / "copy")
