@@ -8,11 +8,10 @@ from __future__ import annotations
 
 import time
 import traceback
-from pathlib import Path
 from typing import Any, Iterator
 
 from ..backends.base import CaseTimeout, DivergenceError, time_limit
-from ..store import StudyStore
+from ..store import open_store
 from .faults import inject_fault
 from .records import CaseRecord
 from .tasks import CaseTask
@@ -96,7 +95,7 @@ def _finish(task: CaseTask, result: Any, wall: float) -> CaseRecord:
     try:
         if isinstance(result, Exception):
             raise result
-        store = StudyStore(Path(task.root), task.study)
+        store = open_store(task.root, task.study)
         meta = {"case": task.index, "key": task.key, "study": task.study, "kind": task.kind,
                 "scalars": result.scalars, "scalar_units": result.scalar_units}
         traj = result.trajectory
@@ -119,9 +118,9 @@ def _is_expected(exc: Exception) -> bool:
     return isinstance(exc, (DivergenceError, CaseTimeout, ModelParameterError))
 
 
-def cached_record(store: StudyStore, task: CaseTask) -> CaseRecord | None:
-    """The record of a case whose stored file has this task's key and an intact content (reused, not run), or None."""
-    meta = store.verified_case_meta(task.index, task.key)
+def reused_record(task: CaseTask, meta: dict[str, Any] | None) -> CaseRecord | None:
+    """The record of a case reused, not run, from its stored file's verified metadata
+    (``StudyStore.verified_metas``: this task's key, an intact content), or None."""
     if not meta:
         return None
     return CaseRecord(task.index, key=task.key, wall_time_s=0.0, cached=True, backend=ran_on(task),
