@@ -88,10 +88,66 @@ def _run_locked(study: Study, store: StudyStore, opts: RunOptions, local_copy: P
     meta = {"study": study.name, "kind": study.kind, "title": study.spec.title, "source": study.spec.source,
             "swept": swept, "points": study.points, "reference": study.spec.reference}
     columns = [*MANIFEST_COLUMNS, *dict.fromkeys(k for p in params for k in p)]  # for a manifest without rows
-    store.write_manifest(records, units, meta, columns, types=column_types(study.cases))
-from .provenance import fmu_provenance, now, provenance
-from .locations import is_url
-from .store import StudyStore, open_store
+    store.write_manifest(records, units, meta, columns, types={**column_types(study.cases), **_list_types(study)})
+    store.write_json(UNITS_NAME, store.units())
+
+    def write_provenance() -> None:
+        store.write_json("provenance.json", provenance(study.path, study.content_hash, started, now(), {
+            "study": study.name, "kind": study.kind, "overrides": study.overrides, "executor": opts.executor,
+            "workers": opts.workers, "backend": opts.backend or "per study file", "cases": len(tasks),
+            "cases_run": outcome.ran, "cases_reused": outcome.skipped, "interrupted": outcome.interrupted,
+            "store": {"location": str(store.location if remote else Path(store.location).resolve()),
+                      "mode": outcome.store_mode, "why": outcome.store_mode_reason},
+            **_fmu_checksums(study, opts.backend)}))
+
+    plots: list[Path] = []
+    copy = None
+    if remote:  # the results are complete in the store; then the local copy, where the plots are drawn
+        write_provenance()
+        if local_copy is not None and not outcome.interrupted:
+            copy, plots = _plots_in_local_copy(study, store, Path(local_copy))
+    else:
+        if not outcome.interrupted:
+            plots = _plots(study, store)
+        write_provenance()
+    return StudySummary(study.name, store.location, len(tasks), outcome.ok, outcome.failed, outcome.skipped,
+                        time.perf_counter() - start_wall, plots, outcome.interrupted,
+                        copy.dir if copy is not None else None)
+
+
+def _plots(study: Study, store: StudyStore) -> list[Path]:
+    """The kind's figures, drawn from the stored results; a failed plot is written down, the results stay."""
+    from .freshness import plot_if_stale
+
+    try:
+        plots = plot_if_stale(study.kind, store)  # redrawn unless code and data are as when last drawn
+        store.remove_file("plot_error.json")  # a stale error of an earlier run
+        return plots
+    except Exception as exc:  # a failed plot must not lose the computed results
+        store.write_json("plot_error.json", {"error": f"{type(exc).__name__}: {exc}"})
+        return []
+
+
+def _plots_in_local_copy(study: Study, remote: StudyStore, root: Path) -> tuple[StudyStore, list[Path]]:
+    """Copy a URL study into ``root/<name>`` and draw its plots there (holding that folder's lock)."""
+    from .object_store import mirror_study
+
+    local = StudyStore(root, remote.name)
+    lock = local.lock(on_wait=_say)
+    try:
+        mirror_study(remote, local)
+        return local, _plots(study, local)
+    finally:
+        lock.release()
+
+
+def _list_types(study: Study) -> dict[str, Any]:
+    """The Arrow types of the kind's list scalars (``Kind.list_scalars``), for columns whose values are all []."""
+    import pyarrow as pa
+
+    from .kinds import get_kind
+
+    return {name: pa.list_(pa.type_for_alias(item)) for name, item in get_kind(study.kind).list_scalars.items()}
 
 
 def _fmu_checksums(study: Study, backend: str | None) -> dict[str, Any]:

@@ -273,3 +273,31 @@ def test_the_report_shows_a_list_cell_item_by_item(basins):
     assert number(np.array(shares)) == ", ".join(f"{s:.4g}" for s in shares)
     write_study_report(basins)
     assert f"<td>{number(np.array(shares))}</td>" in (basins / "report.html").read_text()
+
+
+ALL_ESCAPE = """\
+name: escapes
+kind: basin_map
+model: {inertia: 1.0, damping: 0.1, torque: {law: polynomial, a: 1.0, y: -1.0}}
+forcing: {amplitude: 5.0, frequency: 1.0}
+grid:
+  theta: {start: -0.5, stop: 0.5, num: 2}
+  omega: {start: -0.1, stop: 0.1, num: 2}
+integration: {steps_per_period: 32, transient_periods: 10, window_periods: 9, max_period: 4}
+"""
+
+
+def test_a_basin_map_without_attractors_still_types_its_list_columns(tmp_path):
+    # a softening joint (wells at |theta| < 1) forced far past its escape: every start leaves, no attractor, so
+    # both lists are empty in every row; the columns must still say what they hold
+    from runner.cli import main
+
+    study = tmp_path / "escapes.yaml"
+    study.write_text(ALL_ESCAPE)
+    assert main(["run", str(study), "--out", str(tmp_path / "out"), "-q", "--workers", "1", "--no-report"]) == 0
+    table = pq.read_table(tmp_path / "out" / "escapes" / "cases.parquet")
+    row = table.to_pylist()[0]
+    assert row["attractors"] == 0 and row["escaped_share"] == 1.0
+    assert row["attractor_periods"] == [] and row["attractor_shares"] == []
+    assert table.schema.field("attractor_periods").type == pa.list_(pa.int64())
+    assert table.schema.field("attractor_shares").type == pa.list_(pa.float64())

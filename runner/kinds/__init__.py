@@ -62,6 +62,9 @@ class Kind:
     Study: ClassVar[type[BaseModel]]
     backends: ClassVar[frozenset[str]] = NATIVE  # backends whose results this kind can compute
     batchable: ClassVar[bool] = False  # True when run_batch advances many cases together
+    # manifest scalars that hold lists: name -> Arrow item type ("int64", "double"), so that a study whose every
+    # list is empty still writes a typed column (list<int64>), not list<null>
+    list_scalars: ClassVar[dict[str, str]] = {}
 
     def run_case(self, case: BaseModel, backend: str | None = None) -> CaseResult:
         raise NotImplementedError

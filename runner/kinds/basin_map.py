@@ -62,6 +62,7 @@ class BasinMapKind(Kind):
     name = "basin_map"
     Study = BasinMapStudy
     backends = TIME_DOMAIN  # native RK4 or the FMU's
+    list_scalars = {"attractor_periods": "int64", "attractor_shares": "double"}
 
     def run_case(self, case: BasinMapStudy, backend: str | None = None) -> CaseResult:
         spec = case.integration
