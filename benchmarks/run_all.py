@@ -1,6 +1,6 @@
 """Run every benchmark in this folder, each in its own process, and print what each measured.
 
-    python benchmarks/run_all.py            # all: startup, sweep, tangent, shooting, regime_map, dask, fmu, speed (if present)
+    python benchmarks/run_all.py            # all: startup, sweep, tangent, shooting, regime_map, dask, fmu, speed, main_job (if present)
     python benchmarks/run_all.py sweep dask # a selection
     CJOINT_BENCH_MAIN=DIR python benchmarks/run_all.py speed   # speed: re-run a filled main-job folder DIR
 
@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-ORDER = ("startup", "sweep", "tangent", "shooting", "regime_map", "dask", "fmu", "speed")
+ORDER = ("startup", "sweep", "tangent", "shooting", "regime_map", "dask", "fmu", "speed", "main_job")
 
 
 def main(argv: list[str]) -> int:
