@@ -31,7 +31,7 @@ from ...backends.fmu import FmuCallError, FmuInstance, resolve_fmu, shared_insta
 from ..lyapunov import LyapunovEstimate
 from .period_map import fd_floquet_exponent
 from .phase_integration import TWO_PI, PhaseTrajectory, batch_shape, broadcast_state, forcing_frequency, select_case
-from .poincare import scaled_strobe, settle_residual
+from .settling import settle_lanes
 
 FMU_BACKENDS = {"fmu": "c", "fmu_py": "py"}
 # the internal step a hair above T / steps_per_period: the FMU takes ceil(span / internal_step - 1e-12) steps,
@@ -188,21 +188,8 @@ class FmuLanes:
         """``settling.settle`` by integration alone (``shoot`` needs the tangent dynamics: not here): fixed ``cap``
         periods, or chunks until settle_residual <= settle_tol, where a lane that meets it is not advanced
         further while the others go on. Returns (periods, residual) per lane."""
-        chunk = cap if settle_tol is None else max(3, int(check_every))
-        shape = self.shape
-        done, resid = np.zeros(shape, dtype=int), np.full(shape, np.inf)
-        while done.max() < cap:
-            active = ~(resid <= settle_tol) if settle_tol is not None else np.ones(shape, bool)
-            if not np.any(active):
-                break
-            k = min(chunk, cap - int(done.max()))
-            run = self.advance(k, self.steps_per_period, active=active)
-            done = done + k * active
-            size = np.where(np.isfinite(scale), scale, np.linalg.norm(scaled_strobe(run.y[-1:], omega)[0], axis=0))
-            size = np.maximum(size, 1e-300)
-            if run.y.shape[0] >= 3:
-                resid = np.where(active, settle_residual(run.y, omega, size), resid)
-        return done, resid
+        return settle_lanes(lambda k, active: self.advance(k, self.steps_per_period, active=active), omega, cap,
+                            settle_tol, check_every, scale, self.shape)
 
     def close(self) -> None:
         """Free the lanes' snapshots (the instance itself stays with the worker)."""

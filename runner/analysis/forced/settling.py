@@ -9,12 +9,14 @@ points repeat (for kinds that store the whole run).
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 
 from fmu_src.model import PendulumJoint
 
 from ...backends.base import DivergenceError
-from .phase_integration import TWO_PI, Method, integrate_periods
+from .phase_integration import TWO_PI, Method, PhaseTrajectory, integrate_periods
 from .poincare import scaled_strobe, settle_index, settle_residual
 from .shooting import SHOOT_TOL, shoot_step
 
@@ -34,36 +36,64 @@ def settle(case: PendulumJoint, state: np.ndarray, omega: np.ndarray, cap: int, 
     ``SHOOT_REACH`` of the amplitude from the state, so it only shortens a transient towards
     the orbit the state is already next to; a jump to another branch is made by integration.
     """
-    chunk = cap if settle_tol is None else max(3, int(check_every))
     lanes = state.shape[1:]
-    done, resid = np.zeros(lanes, dtype=int), np.full(lanes, np.inf)  # a frozen lane's done stops growing
     shooting = shoot and settle_tol is not None and method == "rk4"
     closed = np.zeros(state.shape[1:], dtype=bool)  # lanes whose orbit Newton has closed (shooting only)
     if shooting and np.all(np.isfinite(scale)):  # after the first frequency: the carried state may be close already
         state, closed = shoot_step(case, state, omega, steps_per_period, scale, closed)
 
+    def advance(k: int, active: np.ndarray) -> PhaseTrajectory:
+        nonlocal state
+        run = integrate_periods(case, state, k, steps_per_period, sample_every=steps_per_period, method=method,
+                                rtol=rtol, atol=atol)
+        state = np.where(active, run.y[-1], state)  # a frozen lane keeps its state
+        return run
+
+    def after_chunk(size: np.ndarray) -> None:
+        nonlocal state, closed
+        closed |= ~np.all(np.isfinite(state), axis=0)  # escaped lanes stay NaN; nothing to settle
+        state, closed = shoot_step(case, state, omega, steps_per_period, size, closed)
+
+    # with shooting only a closed orbit counts: just past a fold the flow lingers by the ghost of the lost orbit,
+    # where the stroboscopic steps shrink for a while and the plain estimate would stop too early
+    done, resid = settle_lanes(advance, omega, cap, settle_tol, check_every, scale, lanes,
+                               closed=(lambda: closed) if shooting else None,
+                               after_chunk=after_chunk if shooting else None)
+    if shooting:
+        resid = np.where(closed, SHOOT_TOL, resid)
+    return state, done, resid
+
+
+def settle_lanes(advance: Callable[[int, np.ndarray], PhaseTrajectory], omega: np.ndarray, cap: int,
+                 settle_tol: float | None, check_every: int, scale: np.ndarray, lanes: tuple[int, ...],
+                 closed: Callable[[], np.ndarray] | None = None,
+                 after_chunk: Callable[[np.ndarray], None] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The settling loop of any lane set (native RK4 or an FMU's lanes): returns (periods, residual) per lane.
+
+    ``advance(k, active)`` integrates k whole periods of the ``active`` lanes (the others keep their
+    state) and returns the stroboscopic samples of every lane; a lane stops when its residual is
+    below ``settle_tol`` (or, with ``closed``, when ``closed()`` says so), or at ``cap`` periods.
+    ``after_chunk(size)`` runs after each chunk (Newton shooting on the native lanes).
+    """
+    chunk = cap if settle_tol is None else max(3, int(check_every))
+    done, resid = np.zeros(lanes, dtype=int), np.full(lanes, np.inf)  # a frozen lane's done stops growing
+
     def settled() -> np.ndarray:
-        # with shooting only a closed orbit counts: just past a fold the flow lingers by the ghost of the lost
-        # orbit, where the stroboscopic steps shrink for a while and the plain estimate would stop too early
-        if shooting:
-            return closed
+        if closed is not None:
+            return closed()
         return resid <= settle_tol if settle_tol is not None else np.zeros(lanes, dtype=bool)
 
     while done.max() < cap and np.any(active := ~settled()):  # the lanes still active have done the most
         k = min(chunk, cap - int(done.max()))
-        run = integrate_periods(case, state, k, steps_per_period, sample_every=steps_per_period, method=method,
-                                rtol=rtol, atol=atol)
-        state, done = np.where(active, run.y[-1], state), done + k * active
+        run = advance(k, active)
+        done = done + k * active
         size = np.where(np.isfinite(scale), scale, np.linalg.norm(scaled_strobe(run.y[-1:], omega)[0], axis=0))
         size = np.maximum(size, 1e-300)
         if run.y.shape[0] >= 3:
             resid = np.where(active, settle_residual(run.y, omega, size), resid)
-        if shooting:
-            closed |= ~np.all(np.isfinite(state), axis=0)  # escaped lanes stay NaN; nothing to settle
-            state, closed = shoot_step(case, state, omega, steps_per_period, size, closed)
-    if shooting:
-        resid = np.where(closed, SHOOT_TOL, resid)
-    return state, done, resid
+        if after_chunk is not None:
+            after_chunk(size)
+    return done, resid
 
 
 def integrate_until_repeating(joint: PendulumJoint, y0: np.ndarray, steps_per_period: int, measure_periods: int,
