@@ -315,11 +315,20 @@ class StoredStudy:
     def open(cls, store: StudyStore) -> "StoredStudy":
         return cls(store, store.read_manifest(), store.manifest_meta())
 
-    def ok_cases(self) -> Iterable[tuple[dict[str, Any], pd.DataFrame, dict[str, str]]]:
-        for _, row in self.manifest[self.manifest["status"] == "ok"].iterrows():
+    def ok_rows(self) -> list[dict[str, Any]]:
+        """The manifest rows of the cases that succeeded, in case order: every case's scalars, no case file read."""
+        return self.manifest[self.manifest["status"] == "ok"].to_dict("records")
+
+    def read_cases(self, rows: Iterable[dict[str, Any]]) -> Iterable[tuple[dict[str, Any], pd.DataFrame, dict[str, str]]]:
+        """(row, frame, units) of the given manifest rows whose case file is there, read one at a time."""
+        for row in rows:
             if self.store.has_case(int(row["case"])):
                 frame, units = self.store.read_case(int(row["case"]))
-                yield row.to_dict(), frame, units
+                yield row, frame, units
+
+    def ok_cases(self) -> Iterable[tuple[dict[str, Any], pd.DataFrame, dict[str, str]]]:
+        """Every successful case with its file: reads them all (figures take a sample, ``plotting.common``)."""
+        return self.read_cases(self.ok_rows())
 
     def label(self, row: dict[str, Any]) -> str:
         swept = self.meta.get("swept", [])

@@ -8,20 +8,21 @@ import numpy as np
 
 from ..store import StoredStudy
 from . import plots
-from .common import MAX_LINES, axis_label, pyplot, save_figure, time_and_phase, title_of
+from .common import Sample, axis_label, pyplot, sample_cases, save_figure, time_and_phase, title_of, with_note
 
 # --------------------------------------------------------------------------- actuator_power
 
 @plots("actuator_power")
 def plot_actuator_power(stored: StoredStudy) -> list[Path]:
-    cases = list(stored.ok_cases())[:MAX_LINES]
+    sample = sample_cases(stored)
+    cases = sample.read(stored)
     if not cases:
         return []
-    return [_plot_sea_motion_actuator_power(stored, cases), _plot_power_actuator_power(stored, cases)]
+    return [_plot_sea_motion_actuator_power(stored, sample, cases), _plot_power_actuator_power(stored, sample, cases)]
 
 
 
-def _plot_sea_motion_actuator_power(stored, cases) -> Path:
+def _plot_sea_motion_actuator_power(stored, sample: Sample, cases) -> Path:
     """Fig. 6.8: pendulum and SEA motor angle, and the motor-position error."""
     plt = pyplot()
 
@@ -42,12 +43,12 @@ def _plot_sea_motion_actuator_power(stored, cases) -> Path:
     for ax in (ax_a, ax_e):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
-    fig.suptitle(title_of(stored))
+    fig.suptitle(with_note(title_of(stored), sample))
     return save_figure(fig, stored.store.plot_path("sea_motion.png"))
 
 
 
-def _plot_power_actuator_power(stored, cases) -> Path:
+def _plot_power_actuator_power(stored, sample: Sample, cases) -> Path:
     """Figs. 6.9/6.10: power time series of both configurations and their peak |P| per case."""
     plt = pyplot()
 
@@ -76,7 +77,7 @@ def _plot_power_actuator_power(stored, cases) -> Path:
     ax_b.set_title("peak motor power per case (log scale)")
     ax_b.grid(True, axis="y", alpha=0.3)
     ax_b.legend(fontsize=8)
-    fig.suptitle(title_of(stored))
+    fig.suptitle(with_note(title_of(stored), sample))
     return save_figure(fig, stored.store.plot_path("actuator_power.png"))
 
 
@@ -85,18 +86,20 @@ def _plot_power_actuator_power(stored, cases) -> Path:
 
 @plots("sea_dynamics")
 def plot_sea_dynamics(stored: StoredStudy) -> list[Path]:
-    cases = list(stored.ok_cases())[:MAX_LINES]
+    sample = sample_cases(stored)
+    cases = sample.read(stored)
     if not cases:
         return []
     if "forcing_frequency" in cases[0][1]:
-        return [_plot_response_sea_dynamics(stored, cases)]
+        return [_plot_response_sea_dynamics(stored, sample, cases)]
     form = stored.manifest["form"].iloc[0] if "form" in stored.manifest else ""
     title = f"{title_of(stored)} [{form}]"
-    return [time_and_phase(stored, stored.store.plot_path("sea_error.png"), title, x="error", v="error_rate")]
+    return [time_and_phase(stored, stored.store.plot_path("sea_error.png"), title, x="error", v="error_rate",
+                           sample=sample, cases=cases)]
 
 
 
-def _plot_response_sea_dynamics(stored, cases) -> Path:
+def _plot_response_sea_dynamics(stored, sample: Sample, cases) -> Path:
     plt = pyplot()
 
     fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
@@ -117,7 +120,7 @@ def _plot_response_sea_dynamics(stored, cases) -> Path:
     ax.set_title("SEA error equation (Eq. 6.6): frequency response (dotted: unstable branch)", fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
-    fig.suptitle(title_of(stored))
+    fig.suptitle(with_note(title_of(stored), sample))
     return save_figure(fig, stored.store.plot_path("sea_frequency_response.png"))
 
 
@@ -128,7 +131,8 @@ def _plot_response_sea_dynamics(stored, cases) -> Path:
 def plot_torque_fit(stored: StoredStudy) -> list[Path]:
     plt = pyplot()
 
-    cases = list(stored.ok_cases())[:MAX_LINES]
+    sample = sample_cases(stored)
+    cases = sample.read(stored)
     fig, (ax_t, ax_r, ax_k) = plt.subplots(1, 3, figsize=(16, 4.6), constrained_layout=True)
     for n, (row, frame, units) in enumerate(cases):
         colour, label = f"C{n % 10}", stored.label(row)
@@ -150,6 +154,6 @@ def plot_torque_fit(stored: StoredStudy) -> list[Path]:
         ax.set_title(title, fontsize=9)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=6)
-    fig.suptitle(title_of(stored))
+    fig.suptitle(with_note(title_of(stored), sample))
     return [save_figure(fig, stored.store.plot_path("torque_fit.png"))]
 

@@ -3,10 +3,92 @@ and the time series beside a phase portrait that several kinds draw."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable
+from typing import Any, Callable, Iterable
 
-MAX_LINES = 12  # more overlaid cases than this are unreadable: the first ones are drawn
+import numpy as np
+
+MAX_PLOTTED_CASES = 12  # overlaid cases per figure: more are unreadable, and each one is a case file read
+MAX_LINES = MAX_PLOTTED_CASES  # the name the report's claim figures use
+MAX_CASE_FIGURES = 16  # figures of a family drawn one per case: a 130-case study spent ~500 s drawing them all
+
+
+@dataclass
+class Sample:
+    """The cases a figure draws: ``rows`` (manifest rows) out of ``total`` successful cases.
+
+    Chosen from the manifest alone, so a figure reads the case files of its sample and no others."""
+
+    rows: list[dict[str, Any]]
+    total: int
+
+    @property
+    def partial(self) -> bool:
+        return len(self.rows) < self.total
+
+    def note(self, what: str = "cases") -> str:
+        """'12 of 10,000 cases (evenly spread, first and last included)' when a sample, else ''."""
+        if not self.partial:
+            return ""
+        return f"{len(self.rows):,} of {self.total:,} {what} (evenly spread, first and last included)"
+
+    def read(self, stored) -> list[tuple[dict[str, Any], Any, dict[str, str]]]:
+        """(row, frame, units) of the sample: its case files and no others."""
+        return list(stored.read_cases(self.rows))
+
+
+def spread(n: int, limit: int, include: Iterable[int] = ()) -> list[int]:
+    """Up to ``limit`` positions of ``range(n)``, evenly spread with the first and last among them, plus
+    ``include`` (positions that must be drawn, e.g. named cases), in order."""
+    if n <= limit:
+        return list(range(n))
+    must = sorted({int(i) for i in include if 0 <= int(i) < n})
+    picked = set(must)
+    if limit > len(must):
+        picked.update(int(i) for i in np.round(np.linspace(0, n - 1, limit - len(must))))
+    return sorted(picked)
+
+
+def sample_cases(stored, limit: int | None = None, include: Iterable[int] = ()) -> Sample:
+    """At most ``limit`` (default ``MAX_PLOTTED_CASES``) of the study's successful cases (``spread``) as
+    manifest rows, no case file read.
+
+    ``include``: case numbers that are always drawn (when the study has them)."""
+    rows = stored.ok_rows()
+    at = {int(r["case"]): k for k, r in enumerate(rows)}
+    keep = spread(len(rows), MAX_PLOTTED_CASES if limit is None else limit, [at[c] for c in include if c in at])
+    return Sample([rows[k] for k in keep], len(rows))
+
+
+def noted(title: str, note: str) -> str:
+    """A figure's title with a line of ``note`` below it (none when the note is empty)."""
+    return f"{title}\n{note}" if note else title
+
+
+def with_note(title: str, sample: Sample, what: str = "cases") -> str:
+    """A figure's title with the sample it shows, when it shows one."""
+    return noted(title, sample.note(what))
+
+
+def per_case_figures(stored, prefix: str, draw: Callable[[dict[str, Any], Any, dict[str, str], Path, str], Path | None],
+                     limit: int | None = None, frames: bool = True) -> list[Path]:
+    """One figure per case, for at most ``limit`` cases (``sample_cases``): ``draw(row, frame, units, path, note)``
+    writes ``plots/<prefix><case>.png``, ``note`` saying how many cases have a figure ('' when all do).
+
+    Without ``frames`` the figures are drawn from the manifest rows alone (``frame`` None, no case file read).
+    Figures of this family left from an earlier run and not drawn now are removed, so the report shows this run's.
+    ``draw`` may return None (nothing to draw for that case)."""
+    sample = sample_cases(stored, MAX_CASE_FIGURES if limit is None else limit)
+    note = sample.note("cases have a figure of this kind")
+    cases = stored.read_cases(sample.rows) if frames else ((row, None, {}) for row in sample.rows)
+    paths = [p for row, frame, units in cases
+             if (p := draw(row, frame, units, stored.store.plot_path(f"{prefix}{int(row['case']):04d}.png"), note))]
+    drawn = {p.name for p in paths}
+    for old in stored.store.plots_dir.glob(f"{prefix}[0-9]*.png"):
+        if old.name not in drawn:
+            old.unlink(missing_ok=True)
+    return paths
 
 
 def pyplot():
@@ -41,13 +123,18 @@ def axis_label(name: str, unit: str | None) -> str:
 
 
 def time_and_phase(stored, path: Path, title: str, x: str = "theta", v: str = "omega",
-                   extra: Iterable[tuple[str, str]] = (), difference: bool = False) -> Path:
+                   extra: Iterable[tuple[str, str]] = (), difference: bool = False,
+                   sample: Sample | None = None, cases: list | None = None) -> Path:
     """theta(t) beside the phase portrait (theta, theta'), one line per stored case.
 
     With ``difference`` and several cases on one time grid, a third panel shows each
-    case minus the first: overlaid curves hide what a comparison is about.
+    case minus the first: overlaid curves hide what a comparison is about. A study of more than
+    ``MAX_PLOTTED_CASES`` cases draws a sample of them (``sample_cases``), and the title says so;
+    a caller that has read the sample already passes it (``sample`` and its ``cases``).
     """
-    cases = list(stored.ok_cases())[:MAX_LINES]
+    if sample is None or cases is None:
+        sample = sample_cases(stored)
+        cases = sample.read(stored)
     same_grid = len(cases) > 1 and all(len(f) == len(cases[0][1]) for _, f, _ in cases)
     panels = 3 if difference and same_grid else 2
     fig, axes = pyplot().subplots(1, panels, figsize=(5.5 * panels, 4.2), constrained_layout=True)
@@ -81,5 +168,5 @@ def time_and_phase(stored, path: Path, title: str, x: str = "theta", v: str = "o
         axes[2].set_title("difference to the first case")
         axes[2].grid(True, alpha=0.3)
         axes[2].legend(fontsize=8)
-    fig.suptitle(title)
+    fig.suptitle(with_note(title, sample))
     return save_figure(fig, path)

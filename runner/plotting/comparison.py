@@ -8,18 +8,20 @@ import numpy as np
 
 from ..store import StoredStudy
 from . import plots
-from .common import pyplot, save_figure, title_of
+from .common import noted, per_case_figures, pyplot, save_figure, title_of
 
 
 @plots("backend_comparison")
 def plot_backend_comparison(stored: StoredStudy) -> list[Path]:
-    """One bar chart per case: rdiff_<quantity> on a log scale (zero, an exact match, drawn at the axis floor)."""
+    """One bar chart per case: rdiff_<quantity> on a log scale (zero, an exact match, drawn at the axis floor).
+
+    Drawn from the manifest's scalars alone: no case file is read."""
     plt = pyplot()
-    paths = []
-    for row, _frame, _units in stored.ok_cases():
+
+    def draw(row, _frame, _units, path: Path, note: str) -> Path | None:
         names = sorted(k for k in row if k.startswith("rdiff_") and np.isfinite(row[k]))
         if not names:
-            continue
+            return None
         values = np.array([float(row[k]) for k in names])
         floor = 1e-17
         fig, ax = plt.subplots(figsize=(8, 0.22 * len(names) + 1.6), constrained_layout=True)
@@ -29,8 +31,8 @@ def plot_backend_comparison(stored: StoredStudy) -> list[Path]:
         ax.set_xlabel("largest relative difference from the reference backend [1]")
         ax.tick_params(axis="y", labelsize=7)
         ax.grid(True, axis="x", alpha=0.3)
-        ax.set_title(f"{title_of(stored)}\nworst: {row.get('worst_quantity')} = {row.get('max_rel_diff'):.3g}",
-                     fontsize=9)
-        path = stored.store.plot_path(f"backend_comparison_case-{int(row['case']):04d}.png")
-        paths.append(save_figure(fig, path))
-    return paths
+        ax.set_title(noted(f"{title_of(stored)}\nworst: {row.get('worst_quantity')} = {row.get('max_rel_diff'):.3g}",
+                           note), fontsize=9)
+        return save_figure(fig, path)
+
+    return per_case_figures(stored, "backend_comparison_case-", draw, frames=False)

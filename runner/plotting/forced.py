@@ -8,21 +8,20 @@ import numpy as np
 
 from ..store import StoredStudy
 from . import plots
-from .common import MAX_LINES, axis_label, pyplot, save_figure, title_of
+from .common import axis_label, noted, per_case_figures, pyplot, sample_cases, save_figure, title_of, with_note
 
 # --------------------------------------------------------------------------- forced_response
 
 @plots("forced_response")
 def plot_forced_response(stored: StoredStudy) -> list[Path]:
     title = title_of(stored)
-    paths = []
-    for row, frame, units in stored.ok_cases():
-        label = stored.label(row)
+
+    def draw(row, frame, units, path: Path, note: str) -> Path:
         lam = row.get("lyapunov_exponent", float("nan"))
-        head = f"{title}\n{label}: {row.get('response')}, lambda = {lam:.4g} 1/s ({row.get('lyapunov_method')})"
-        path = stored.store.plot_path(f"forced_response_case-{int(row['case']):04d}.png")
-        paths.append(forced_case_figure(frame, units, path, head))
-    return paths
+        head = f"{title}\n{stored.label(row)}: {row.get('response')}, lambda = {lam:.4g} 1/s ({row.get('lyapunov_method')})"
+        return forced_case_figure(frame, units, path, noted(head, note))
+
+    return per_case_figures(stored, "forced_response_case-", draw)
 
 
 
@@ -60,11 +59,12 @@ def forced_case_figure(frame, units: dict[str, str], path: Path, title: str) -> 
 
 @plots("frequency_sweep")
 def plot_frequency_sweep(stored: StoredStudy) -> list[Path]:
-    title = title_of(stored)
-    cases = list(stored.ok_cases())
+    sample = sample_cases(stored)
+    cases = sample.read(stored)
     if not cases:
         return []
-    return [response_figure(stored, cases, stored.store.plot_path("frequency_response.png"), title)]
+    return [response_figure(stored, cases, stored.store.plot_path("frequency_response.png"),
+                            with_note(title_of(stored), sample))]
 
 
 
@@ -88,7 +88,7 @@ def response_figure(stored, cases, path: Path, title: str) -> Path:
     fig, axes = plt.subplots(1, 3 if refined else 2, figsize=(18 if refined else 13, 5.6), constrained_layout=True,
                              gridspec_kw={"width_ratios": [3, 3, 2] if refined else [1, 1]})
     ax_a, ax_p = axes[0], axes[1]
-    for n, (row, frame, _units) in enumerate(cases[:MAX_LINES]):
+    for n, (row, frame, _units) in enumerate(cases):
         color = f"C{n % 10}"
         x = _frequency(frame)
         for curve, marker in (("sweep_up", "^"), ("sweep_down", "v")):
@@ -116,8 +116,8 @@ def response_figure(stored, cases, path: Path, title: str) -> Path:
     ax_a.set_title("amplitude (arrows: refined jumps" + ("; diamonds: multi-harmonic folds)" if folds else ")"))
     ax_p.set_title("phase")
     if refined:
-        jump_fold_panel(axes[2], stored, cases[:MAX_LINES])
-    response_legend(fig, ax_a, stored, cases[:MAX_LINES], any(len(set(f["curve"])) > 2 for _, f, _ in cases))
+        jump_fold_panel(axes[2], stored, cases)
+    response_legend(fig, ax_a, stored, cases, any(len(set(f["curve"])) > 2 for _, f, _ in cases))
     fig.suptitle(title)
     save_figure(fig, path)
     return path
@@ -240,8 +240,8 @@ def plot_amplitude_sweep(stored: StoredStudy) -> list[Path]:
     plt = pyplot()
 
     title = title_of(stored)
-    paths = []
-    for row, frame, _units in stored.ok_cases():
+
+    def draw(row, frame, _units, path: Path, note: str) -> Path:
         fig, axes = plt.subplots(1, 2, figsize=(13, 4.6), constrained_layout=True, sharey=True)
         for ax, name in zip(axes, ("up", "down")):
             f = frame[frame["direction"] == name]
@@ -250,11 +250,11 @@ def plot_amplitude_sweep(stored: StoredStudy) -> list[Path]:
             ax.set_xlabel("forcing amplitude [N*m] (normalised studies: T0 [1/s^2])")
             ax.grid(True, alpha=0.3)
         axes[0].set_ylabel("stroboscopic theta [rad]")
-        fig.suptitle(f"{title}\n{stored.label(row)}: bifurcation diagram at w = {row.get('frequency')} rad/s")
-        path = stored.store.plot_path(f"bifurcation_case-{int(row['case']):04d}.png")
-        save_figure(fig, path)
-        paths.append(path)
-    return paths
+        fig.suptitle(noted(f"{title}\n{stored.label(row)}: bifurcation diagram at w = {row.get('frequency')} rad/s",
+                           note))
+        return save_figure(fig, path)
+
+    return per_case_figures(stored, "bifurcation_case-", draw)
 
 
 
@@ -268,8 +268,8 @@ def plot_basin_map(stored: StoredStudy) -> list[Path]:
     plt = pyplot()
 
     title = title_of(stored)
-    paths = []
-    for row, frame, _units in stored.ok_cases():
+
+    def draw(row, frame, _units, path: Path, note: str) -> Path:
         th, om = np.unique(frame["theta0"]), np.unique(frame["omega0"])
         labels = frame["label"].to_numpy().reshape(om.size, th.size)
         n = max(1, int(labels.max()) + 1)
@@ -285,9 +285,8 @@ def plot_basin_map(stored: StoredStudy) -> list[Path]:
         ax.set_xlabel("initial theta [rad]")
         ax.set_ylabel("initial omega [rad/s]")
         ax.legend(fontsize=7, loc="upper right")
-        ax.set_title(f"{title}\n{stored.label(row)}: basins of attraction")
-        path = stored.store.plot_path(f"basins_case-{int(row['case']):04d}.png")
-        save_figure(fig, path)
-        paths.append(path)
-    return paths
+        ax.set_title(noted(f"{title}\n{stored.label(row)}: basins of attraction", note))
+        return save_figure(fig, path)
+
+    return per_case_figures(stored, "basins_case-", draw)
 

@@ -9,13 +9,16 @@ import numpy as np
 from ..analysis.forced.phase_integration import TWO_PI
 from ..store import StoredStudy
 from . import plots
-from .common import axis_label, pyplot, save_figure, title_of
+from .common import axis_label, pyplot, sample_cases, save_figure, title_of, with_note
+
+MAX_STACKED_CASES = 8  # one row of panels per case: taller figures than this are not read
 
 # --------------------------------------------------------------------------- backbone
 
 @plots("backbone")
 def plot_backbone(stored: StoredStudy) -> list[Path]:
-    cases = list(stored.ok_cases())
+    sample = sample_cases(stored, MAX_STACKED_CASES)
+    cases = sample.read(stored)
     if not cases:
         return []
     fig, axes = pyplot().subplots(len(cases), 2, figsize=(11, 4.0 * len(cases)), squeeze=False,
@@ -44,7 +47,7 @@ def plot_backbone(stored: StoredStudy) -> list[Path]:
             ax.grid(True, alpha=0.3)
             if ax.get_legend_handles_labels()[0]:
                 ax.legend(fontsize=8)
-    fig.suptitle(title_of(stored))
+    fig.suptitle(with_note(title_of(stored), sample))
     path = stored.store.plot_path("backbone.png")
     save_figure(fig, path)
     return [path]
@@ -55,7 +58,8 @@ def plot_backbone(stored: StoredStudy) -> list[Path]:
 
 @plots("hbm_vs_time")
 def plot_hbm_vs_time(stored: StoredStudy) -> list[Path]:
-    cases = list(stored.ok_cases())[:8]
+    sample = sample_cases(stored, MAX_STACKED_CASES)
+    cases = sample.read(stored)
     if not cases:
         return []
     fig, axes = pyplot().subplots(len(cases), 3, figsize=(16, 3.8 * len(cases)), squeeze=False,
@@ -88,7 +92,7 @@ def plot_hbm_vs_time(stored: StoredStudy) -> list[Path]:
         ax_all.set_ylabel(axis_label("theta", units.get("theta")))
         ax_zoom.set_ylabel(axis_label("theta", units.get("theta")))
         ax_err.set_ylabel(axis_label("difference in theta", units.get("theta")))
-    fig.suptitle(title_of(stored))
+    fig.suptitle(with_note(title_of(stored), sample))
     path = stored.store.plot_path("hbm_vs_time.png")
     save_figure(fig, path)
     return [path]

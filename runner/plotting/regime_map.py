@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import plots
-from .common import axis_label, pyplot, save_figure, title_of
+from .common import axis_label, noted, per_case_figures, pyplot, save_figure, title_of
 
 if TYPE_CHECKING:
     from ..store import StoredStudy
@@ -74,8 +74,8 @@ def plot_regime_map(stored: StoredStudy) -> list[Path]:
 
     plt = pyplot()
     title = title_of(stored)
-    paths = []
-    for row, frame, units in stored.ok_cases():
+
+    def draw(row, frame, units, path: Path, note: str) -> Path:
         px, py = row["grid.x.parameter"], row["grid.y.parameter"]
         xs, ys = np.unique(frame[px].to_numpy()), np.unique(frame[py].to_numpy())
         starts = sorted(set(int(i) for i in frame["initial"]))
@@ -131,8 +131,7 @@ def plot_regime_map(stored: StoredStudy) -> list[Path]:
         if handles:
             fig.legend(handles=handles, loc="outside lower center", ncol=min(3, len(handles)), fontsize=9,
                        frameon=False)
-        fig.suptitle(f"{title}\n{stored.label(row)}")
-        path = stored.store.plot_path(f"regime_map_case-{int(row['case']):04d}.png")
-        save_figure(fig, path)
-        paths.append(path)
-    return paths
+        fig.suptitle(noted(f"{title}\n{stored.label(row)}", note))
+        return save_figure(fig, path)
+
+    return per_case_figures(stored, "regime_map_case-", draw)

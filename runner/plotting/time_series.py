@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..store import StoredStudy
 from . import plots
-from .common import MAX_LINES, axis_label, pyplot, save_figure, time_and_phase, title_of
+from .common import axis_label, noted, per_case_figures, pyplot, sample_cases, save_figure, time_and_phase, title_of, with_note
 
 # --------------------------------------------------------------------------- free_vibration
 
@@ -23,7 +23,8 @@ def plot_free_vibration(stored: StoredStudy) -> list[Path]:
 def plot_base_excitation(stored: StoredStudy) -> list[Path]:
     plt = pyplot()
 
-    cases = list(stored.ok_cases())[:MAX_LINES]
+    sample = sample_cases(stored)
+    cases = sample.read(stored)
     fig, (ax_a, ax_r) = plt.subplots(2, 1, figsize=(10, 7), sharex=True, constrained_layout=True)
     units: dict[str, str] = {}
     for n, (row, frame, units) in enumerate(cases):
@@ -40,7 +41,7 @@ def plot_base_excitation(stored: StoredStudy) -> list[Path]:
     for ax in (ax_a, ax_r):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle(title_of(stored))
+    fig.suptitle(with_note(title_of(stored), sample))
     return [save_figure(fig, stored.store.plot_path("base_excitation.png"))]
 
 
@@ -51,8 +52,7 @@ def plot_base_excitation(stored: StoredStudy) -> list[Path]:
 def plot_damping_identification(stored: StoredStudy) -> list[Path]:
     plt = pyplot()
 
-    paths = []
-    for row, frame, units in stored.ok_cases():
+    def draw(row, frame, units, path: Path, note: str) -> Path:
         fig, (ax_t, ax_r) = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True, constrained_layout=True,
                                         gridspec_kw={"height_ratios": [3, 1]})
         ax_t.plot(frame["time"], frame["theta_measured"], ".", ms=2, color="0.4", label="record")
@@ -67,7 +67,8 @@ def plot_damping_identification(stored: StoredStudy) -> list[Path]:
         for ax in (ax_t, ax_r):
             ax.grid(True, alpha=0.3)
         ax_t.legend(fontsize=8)
-        fig.suptitle(title_of(stored))
-        paths.append(save_figure(fig, stored.store.plot_path(f"damping_identification_{int(row['case']):04d}.png")))
-    return paths
+        fig.suptitle(noted(title_of(stored), note))
+        return save_figure(fig, path)
+
+    return per_case_figures(stored, "damping_identification_", draw)
 
