@@ -103,10 +103,10 @@ def reads(monkeypatch) -> list[int]:
 
 def test_a_200_case_sweep_reads_a_sample_of_case_files(many, reads):
     stored = StoredStudy.open(many)
-    assert len(stored.ok_rows()) == 200
+    assert (stored.manifest["status"] == "ok").sum() == 200
     paths = plot_study("free_vibration", stored)
     assert [p.name for p in paths] == ["free_vibration.png"] and paths[0].is_file()
-    assert len(reads) == common.MAX_PLOTTED_CASES
+    assert len(reads) == common.MAX_LINES == 12  # (MAX_LINES: the name before MAX_PLOTTED_CASES; 200 reads then)
     assert len(set(reads)) == len(reads)  # each sampled case read once
 
 
@@ -131,19 +131,22 @@ def test_the_sample_spans_the_sweep_and_the_figure_says_so(many, monkeypatch):
 
 
 def test_per_case_figures_are_capped_and_say_how_many_have_one(forced, reads, titles, monkeypatch):
-    """8 cases with a cap of 3: 3 PNGs (first and last case among them), 3 case files read, the cap in
-    each title, and a per-case figure of an earlier run that is not drawn now removed."""
+    """8 cases with a cap of 3: 3 PNGs (first and last case among them) and a summary of every case from the
+    manifest, 3 case files read, the cap in each title, and a per-case figure of an earlier run that is not
+    drawn now removed."""
     monkeypatch.setattr(common, "MAX_CASE_FIGURES", 3)
     plots = forced.plots_dir
     for old in plots.glob("*.png"):
         old.unlink()
     shutil.copy(forced.case_path(0), plots / "forced_response_case-0005.png")  # left over: not a drawn case
     paths = plot_study("forced_response", StoredStudy.open(forced))
-    names = sorted(p.name for p in plots.glob("*.png"))
-    assert names == sorted(p.name for p in paths) and len(names) == 3
+    assert sorted(p.name for p in plots.glob("*.png")) == sorted(p.name for p in paths)
+    names = sorted(p.name for p in paths if p.name != "forced_response_case-summary.png")
+    assert len(names) == 3 and len(paths) == 4  # and the summary of every case, from the manifest
     assert "forced_response_case-0000.png" in names and "forced_response_case-0007.png" in names
     assert sorted(reads) == sorted(int(n[-8:-4]) for n in names)
-    assert len(titles) == 3 and all("3 of 8 cases have a figure" in t for t in titles)
+    assert len(titles) == 4 and all("3 of 8 cases have a figure" in t for t in titles[:3])
+    assert "every case" in titles[3]
 
 
 def test_a_study_within_the_cap_has_a_figure_of_every_case(forced_run):

@@ -72,23 +72,61 @@ def with_note(title: str, sample: Sample, what: str = "cases") -> str:
 
 
 def per_case_figures(stored, prefix: str, draw: Callable[[dict[str, Any], Any, dict[str, str], Path, str], Path | None],
-                     limit: int | None = None, frames: bool = True) -> list[Path]:
+                     limit: int | None = None, frames: bool = True, summary: tuple[str, ...] = ()) -> list[Path]:
     """One figure per case, for at most ``limit`` cases (``sample_cases``): ``draw(row, frame, units, path, note)``
     writes ``plots/<prefix><case>.png``, ``note`` saying how many cases have a figure ('' when all do).
 
     Without ``frames`` the figures are drawn from the manifest rows alone (``frame`` None, no case file read).
     Figures of this family left from an earlier run and not drawn now are removed, so the report shows this run's.
-    ``draw`` may return None (nothing to draw for that case)."""
+    ``draw`` may return None (nothing to draw for that case). When cases are left out and ``summary`` names
+    manifest scalars, ``plots/<prefix>summary.png`` shows them for every case (``scalar_summary``)."""
     sample = sample_cases(stored, MAX_CASE_FIGURES if limit is None else limit)
     note = sample.note("cases have a figure of this kind")
     cases = stored.read_cases(sample.rows) if frames else ((row, None, {}) for row in sample.rows)
     paths = [p for row, frame, units in cases
              if (p := draw(row, frame, units, stored.store.plot_path(f"{prefix}{int(row['case']):04d}.png"), note))]
+    overview = stored.store.plot_path(f"{prefix}summary.png")
+    if sample.partial and any(c in stored.manifest for c in summary):
+        paths.append(scalar_summary(stored, overview, summary, sample))
     drawn = {p.name for p in paths}
-    for old in stored.store.plots_dir.glob(f"{prefix}[0-9]*.png"):
+    for old in [*stored.store.plots_dir.glob(f"{prefix}[0-9]*.png"), overview]:
         if old.name not in drawn:
             old.unlink(missing_ok=True)
     return paths
+
+
+def scalar_summary(stored, path: Path, columns: Iterable[str], sample: Sample) -> Path:
+    """Manifest scalars of every successful case against the first swept parameter (or the case number),
+    the cases drawn in ``sample`` circled: an overview of a study too large for one figure per case,
+    drawn from the manifest alone."""
+    rows = stored.ok_rows()
+    swept = list(stored.meta.get("swept", []))
+    xname = next((s for s in swept if s in stored.manifest), "case")
+    names = [c for c in columns if c in stored.manifest]
+    units = stored.store.manifest_units()
+    drawn = {int(r["case"]) for r in sample.rows}
+    fig, axes = pyplot().subplots(1, len(names), figsize=(6.0 * len(names), 4.4), squeeze=False,
+                                  constrained_layout=True)
+    x = np.array([as_number(r.get(xname)) for r in rows])
+    for ax, name in zip(axes[0], names):
+        y = np.array([as_number(r.get(name)) for r in rows])
+        ax.plot(x, y, ".", color="C0", ms=4, label=f"every case ({len(rows):,})")
+        mine = np.array([int(r["case"]) in drawn for r in rows])
+        ax.plot(x[mine], y[mine], "o", mfc="none", color="C3", ms=8, label=f"cases with a figure ({mine.sum()})")
+        ax.set_xlabel(axis_label(xname, units.get(xname)))
+        ax.set_ylabel(axis_label(name, units.get(name)))
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"{title_of(stored)}\nevery case, from the manifest")
+    return save_figure(fig, path)
+
+
+def as_number(value: Any) -> float:
+    """``value`` as a float, NaN when it is none (a missing scalar, a label)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return float("nan")
 
 
 def pyplot():

@@ -35,4 +35,4 @@ def plot_backend_comparison(stored: StoredStudy) -> list[Path]:
                            note), fontsize=9)
         return save_figure(fig, path)
 
-    return per_case_figures(stored, "backend_comparison_case-", draw, frames=False)
+    return per_case_figures(stored, "backend_comparison_case-", draw, frames=False, summary=("max_rel_diff",))

@@ -8,7 +8,8 @@ import numpy as np
 
 from ..store import StoredStudy
 from . import plots
-from .common import axis_label, noted, per_case_figures, pyplot, sample_cases, save_figure, title_of, with_note
+from .common import (as_number as _number, axis_label, noted, per_case_figures, pyplot, sample_cases, save_figure,
+                     title_of, with_note)
 
 # --------------------------------------------------------------------------- forced_response
 
@@ -21,7 +22,7 @@ def plot_forced_response(stored: StoredStudy) -> list[Path]:
         head = f"{title}\n{stored.label(row)}: {row.get('response')}, lambda = {lam:.4g} 1/s ({row.get('lyapunov_method')})"
         return forced_case_figure(frame, units, path, noted(head, note))
 
-    return per_case_figures(stored, "forced_response_case-", draw)
+    return per_case_figures(stored, "forced_response_case-", draw, summary=("amplitude", "lyapunov_exponent"))
 
 
 
@@ -126,13 +127,6 @@ def response_figure(stored, cases, path: Path, title: str) -> Path:
 def _frequency(frame):
     """The forcing-frequency column of a frequency-sweep case file, under its old or its new name."""
     return frame["forcing_frequency"] if "forcing_frequency" in frame else frame["omega"]
-
-
-def _number(value) -> float:
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        return float("nan")
 
 
 def jump_span(row, frame, direction: str, at: float) -> tuple[float, float] | None:

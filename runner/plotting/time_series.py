@@ -70,5 +70,5 @@ def plot_damping_identification(stored: StoredStudy) -> list[Path]:
         fig.suptitle(noted(title_of(stored), note))
         return save_figure(fig, path)
 
-    return per_case_figures(stored, "damping_identification_", draw)
+    return per_case_figures(stored, "damping_identification_", draw, summary=("B", "fit_percent"))
 
