@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-ORDER = ("startup", "sweep", "tangent", "shooting", "regime_map", "dask", "fmu", "speed", "main_job")
+ORDER = ("startup", "sweep", "tangent", "shooting", "regime_map", "dask", "fmu", "speed", "main_job", "plotting")
 
 
 def main(argv: list[str]) -> int:
