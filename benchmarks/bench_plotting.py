@@ -105,8 +105,8 @@ def run() -> None:
                   f"({1e3 * min(t) / CASES:.2f} ms per case)  case files read {read[name]:5d}  "
                   f"peak traced memory {held[name]:6.1f} MiB")
         a = times["after (a sample read)"]
-        print(f"ratio before/after: min {min(base) / min(a):.1f}x, median {statistics.median(base) / statistics.median(a):.1f}x "
-              f"({ROUNDS} alternating rounds)")
+        median = statistics.median(base) / statistics.median(a)
+        print(f"ratio before/after: min {min(base) / min(a):.1f}x, median {median:.1f}x ({ROUNDS} alternating rounds)")
         print(machine())
 
 

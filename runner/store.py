@@ -319,7 +319,8 @@ class StoredStudy:
         """The manifest rows of the cases that succeeded, in case order: every case's scalars, no case file read."""
         return self.manifest[self.manifest["status"] == "ok"].to_dict("records")
 
-    def read_cases(self, rows: Iterable[dict[str, Any]]) -> Iterable[tuple[dict[str, Any], pd.DataFrame, dict[str, str]]]:
+    def read_cases(self, rows: Iterable[dict[str, Any]]
+                   ) -> Iterable[tuple[dict[str, Any], pd.DataFrame, dict[str, str]]]:
         """(row, frame, units) of the given manifest rows whose case file is there, read one at a time."""
         for row in rows:
             if self.store.has_case(int(row["case"])):

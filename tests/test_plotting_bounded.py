@@ -40,7 +40,8 @@ model:
   gravity: {mode: off}
 forcing: {amplitude: 0.1, frequency: 2.5}
 initial: {theta: 0.0, omega: 0.0}
-integration: {steps_per_period: 32, samples_per_period: 8, transient_periods: 4, window_periods: 5, max_period: 2, lyapunov_periods: 4}
+integration: {steps_per_period: 32, samples_per_period: 8, transient_periods: 4, window_periods: 5, max_period: 2,
+              lyapunov_periods: 4}
 sweep:
   parameters:
     forcing.frequency: {start: 1.0, stop: 3.0, num: 8}
@@ -165,3 +166,14 @@ def test_spread_keeps_the_ends_within_the_limit(n, limit):
 def test_spread_always_takes_the_included_positions():
     picked = common.spread(1000, 12, include=[3, 500, 998])
     assert {0, 3, 500, 998, 999} <= set(picked) and len(picked) <= 12
+
+
+def test_figures_from_the_manifest_read_no_case_file(many, reads):
+    """``per_case_figures(frames=False)`` (the backend comparison's bar charts) hands the manifest rows alone."""
+    handed = []
+    paths = common.per_case_figures(StoredStudy.open(many), "rows_only_case-",
+                                    lambda row, frame, units, path, note: handed.append((row["case"], frame)),
+                                    frames=False)
+    assert paths == [] and reads == []
+    assert len(handed) == common.MAX_CASE_FIGURES and all(frame is None for _, frame in handed)
+    assert handed[0][0] == 0 and handed[-1][0] == 199

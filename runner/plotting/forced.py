@@ -19,7 +19,8 @@ def plot_forced_response(stored: StoredStudy) -> list[Path]:
 
     def draw(row, frame, units, path: Path, note: str) -> Path:
         lam = row.get("lyapunov_exponent", float("nan"))
-        head = f"{title}\n{stored.label(row)}: {row.get('response')}, lambda = {lam:.4g} 1/s ({row.get('lyapunov_method')})"
+        head = (f"{title}\n{stored.label(row)}: {row.get('response')}, "
+                f"lambda = {lam:.4g} 1/s ({row.get('lyapunov_method')})")
         return forced_case_figure(frame, units, path, noted(head, note))
 
     return per_case_figures(stored, "forced_response_case-", draw, summary=("amplitude", "lyapunov_exponent"))

@@ -6,7 +6,8 @@ from pathlib import Path
 
 from ..store import StoredStudy
 from . import plots
-from .common import axis_label, noted, per_case_figures, pyplot, sample_cases, save_figure, time_and_phase, title_of, with_note
+from .common import (axis_label, noted, per_case_figures, pyplot, sample_cases, save_figure, time_and_phase, title_of,
+                     with_note)
 
 # --------------------------------------------------------------------------- free_vibration
 
