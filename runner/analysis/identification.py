@@ -20,8 +20,6 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.optimize import least_squares
 
 from fmu_src.model import Gravity, PendulumJoint, PolynomialTorque
 
@@ -66,6 +64,8 @@ def simulate_free_vibration(model: PendulumJoint, time: np.ndarray, theta0, omeg
 
     Returns shape (len(time),) for scalar parameters, (n, len(time)) for a batch.
     """
+    from scipy.integrate import solve_ivp  # ~0.4 s to import: only when a record is simulated, not when validated
+
     params = np.broadcast(np.asarray(model.damping), np.asarray(model.torque.a), np.asarray(model.torque.y))
     n = params.size
     y0 = np.stack([np.broadcast_to(theta0, (n,)), np.broadcast_to(omega0, (n,))]).astype(float)
@@ -105,6 +105,8 @@ def identify_damping(time: np.ndarray, theta: np.ndarray, inertia: float, a: flo
     noisy first sample as exact biases B by several of its standard errors (seen in the
     Monte-Carlo test). ``fit_initial_angle=False`` uses theta[0] as measured.
     """
+    from scipy.optimize import least_squares
+
     t = np.asarray(time, dtype=float)
     meas = np.asarray(theta, dtype=float)
     base = PendulumJoint(inertia, 0.0, PolynomialTorque(a, y), gravity)

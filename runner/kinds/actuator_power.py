@@ -18,17 +18,19 @@ and its statistics over the same window are those of any whole cycle).
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from pydantic import Field
 
-from ..analysis.power import PowerResult, SineMotion, pea_power, sea_power
 from ..backends import Trajectory
 from ..study.quantities import Q
 from ..study.schema import Strict, StudyBase
 from . import NATIVE, CaseResult, Kind, register_kind
 from ._actuator import ActuatorSpec, parallel_elastic, series_elastic
+
+if TYPE_CHECKING:  # the integrators (numba, scipy.integrate) load where a case runs: validate and schema skip them
+    from ..analysis.power import PowerResult
 
 
 class MotionSpec(Strict):
@@ -75,6 +77,8 @@ class ActuatorPower(Kind):
     backends = NATIVE
 
     def run_case(self, case: ActuatorPowerStudy, backend: str | None = None) -> CaseResult:
+        from ..analysis.power import SineMotion, pea_power, sea_power
+
         motion, an = SineMotion(case.motion.amplitude, case.motion.frequency), case.analysis
         sea = sea_power(series_elastic(case.actuator), motion, an.theta_m0, an.settle_cycles, an.cycles,
                         an.samples_per_cycle)

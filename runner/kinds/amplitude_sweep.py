@@ -24,11 +24,9 @@ from pydantic import Field, model_validator
 
 from fmu_src.model import Harmonic
 
-from ..analysis.forced.sweep import amplitude_sweep
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, StateSpec, Strict, StudyBase
-from ..analysis.forced.period_lanes import engine_for
 from . import TIME_DOMAIN, CaseResult, Kind, Scalars, register_kind
 from ._build import initial_state, pendulum
 
@@ -81,6 +79,9 @@ class AmplitudeSweep(Kind):
     backends = TIME_DOMAIN  # native RK4 or the FMU's
 
     def run_case(self, case: AmplitudeSweepStudy, backend: str | None = None) -> CaseResult:
+        from ..analysis.forced.period_lanes import engine_for
+        from ..analysis.forced.sweep import amplitude_sweep
+
         base = pendulum(case.model)
         joint = replace(base, forcing=Harmonic(0.0, case.frequency, case.phase))
         amps = np.linspace(case.amplitudes.start, case.amplitudes.stop, case.amplitudes.num)

@@ -23,7 +23,7 @@ from pydantic import Field, model_validator
 
 from fmu_src.model import PolynomialTorque, tangent_stiffness
 
-from ..analysis import hbm, mhbm
+from ..analysis import hbm
 from ..backends import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, Strict, StudyBase
@@ -77,6 +77,8 @@ class Backbone(Kind):
     backends = NATIVE
 
     def run_case(self, case: BackboneStudy, backend: str | None = None) -> CaseResult:
+        from ..analysis import mhbm
+
         joint = pendulum(case.model)
         peaks = case.amplitude.values()
         exact = mhbm.free_frequency(joint, peaks)

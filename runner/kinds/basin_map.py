@@ -14,11 +14,9 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from ..analysis.basins import DIVERGED, NOT_PERIODIC, basin_map
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import HarmonicSpec, JointSpec, Strict, StudyBase
-from ..analysis.forced.period_lanes import engine_for
 from . import TIME_DOMAIN, CaseResult, Kind, Scalars, register_kind
 from ._build import pendulum
 
@@ -65,6 +63,9 @@ class BasinMapKind(Kind):
     list_scalars = {"attractor_periods": "int64", "attractor_shares": "double"}
 
     def run_case(self, case: BasinMapStudy, backend: str | None = None) -> CaseResult:
+        from ..analysis.basins import DIVERGED, NOT_PERIODIC, basin_map
+        from ..analysis.forced.period_lanes import engine_for
+
         spec = case.integration
         joint = pendulum(case.model, case.forcing)
         with np.errstate(over="ignore", invalid="ignore"):

@@ -18,7 +18,6 @@ from typing import Literal
 
 from pydantic import Field, ValidationInfo, field_validator
 
-from ..analysis.identification import identify_damping, read_angle_record
 from ..backends import Trajectory
 from ..paths import ROOT
 from ..study.quantities import Q
@@ -85,6 +84,8 @@ class DampingIdentification(Kind):
     backends = NATIVE
 
     def run_case(self, case: DampingIdentificationStudy, backend: str | None = None) -> CaseResult:
+        from ..analysis.identification import identify_damping, read_angle_record
+
         path = data_path(case.data)
         time, theta = read_angle_record(path)
         m = case.model

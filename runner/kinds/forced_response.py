@@ -13,22 +13,21 @@ positive exponent that converged; "not periodic" alone is not chaos.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
 
 from fmu_src.model import PendulumJoint, can_stack, stack
 
-from ..analysis.classify import ForcedRun, response_label, run_forced
-from ..analysis.forced.measures import measure_trajectory
-from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory
 from ..backends.base import Trajectory, trajectory_from_states
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
-from ..analysis.forced import fmu_periods
-from ..analysis.forced.period_lanes import RK4, PeriodEngine, engine_for
 from . import TIME_DOMAIN, BatchedKind, CaseResult, Scalars, check_backend, register_kind
 from ._build import initial_state, pendulum
+
+if TYPE_CHECKING:  # the integrators (numba, scipy.integrate) are imported where a case runs: validate and schema skip them
+    from ..analysis.classify import ForcedRun
+    from ..analysis.forced.period_lanes import PeriodEngine
 
 
 class ForcedIntegrationSpec(Strict):
@@ -81,6 +80,10 @@ def lane_omega(run: ForcedRun, lane: int) -> float:
 
 def forced_scalars(run: ForcedRun, lane: int, forcing_phase: float, spec: ForcedIntegrationSpec) -> Scalars:
     """Manifest scalars of case ``lane`` (flat index) of a ForcedRun, each with its unit."""
+    from ..analysis.classify import response_label
+    from ..analysis.forced.measures import measure_trajectory
+    from ..analysis.forced.phase_integration import PhaseTrajectory
+
     w = run.window
     omega, y = lane_omega(run, lane), lane_states(w.y, lane)
     per = run.periods[lane]
@@ -118,6 +121,8 @@ def forced_scalars(run: ForcedRun, lane: int, forcing_phase: float, spec: Forced
 
 def forced_series(joint: PendulumJoint, run: ForcedRun, lane: int, samples_per_period: int) -> Trajectory:
     """Time series of case ``lane``: transient and window at ``samples_per_period``, flags for strobe and steady."""
+    from ..analysis.forced.phase_integration import TWO_PI
+
     every = run.steps_per_period // samples_per_period  # the transient is already sampled so (run_forced_cases)
     tr_tau, tr_y = run.transient.tau, lane_states(run.transient.y, lane)
     w_tau, w_y = run.window.tau[every::every], lane_states(run.window.y, lane)[every::every]
@@ -139,8 +144,10 @@ def initial_states(cases: list) -> np.ndarray:
 
 
 def run_forced_cases(cases: list, joints: list[PendulumJoint], spec: ForcedIntegrationSpec,
-                     engine: PeriodEngine = RK4) -> ForcedRun:
+                     engine: PeriodEngine) -> ForcedRun:
     """One ForcedRun over several cases with the same integration settings (stacked when possible)."""
+    from ..analysis.classify import run_forced
+
     joint = stack(joints) if len(joints) > 1 else joints[0]
     return run_forced(joint, initial_states(cases), spec.transient_periods, spec.window_periods,
                       spec.steps_per_period, spec.max_period, spec.period_rtol, spec.lyapunov_periods,
@@ -155,6 +162,9 @@ class ForcedResponse(BatchedKind):
 
     def run_batch(self, cases: list[ForcedResponseStudy], backend: str | None = None) -> list[CaseResult | Exception]:
         """Cases with the same integration settings and stackable models advance as one batch."""
+        from ..analysis.forced import fmu_periods
+        from ..analysis.forced.period_lanes import engine_for
+
         check_backend(self, backend)
         joints = [pendulum(c.model, c.forcing) for c in cases]
         specs = {c.integration for c in cases}

@@ -17,13 +17,11 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from scipy.optimize import brentq
 
 from fmu_src.model import PendulumJoint, can_stack, restoring, tangent_stiffness
 
 from ..analysis.sampled import hermite_crossings, refined_max_abs
 from ..backends import SolverOptions, get_backend
-from ..backends.native import simulate_batch
 from ..study.schema import JointSpec, SimulationSpec, StateSpec, StudyBase
 from . import TIME_DOMAIN, CaseResult, Kind, Scalars, register_kind
 from ._build import grid_and_options, initial_state, pendulum
@@ -52,6 +50,8 @@ def static_equilibrium(joint: PendulumJoint, theta: np.ndarray) -> float:
     instead biases the period of a decaying record (the level drifts with the envelope).
     Without a stable root in range, the final angle is used.
     """
+    from scipy.optimize import brentq
+
     lo, hi = float(np.min(theta)), float(np.max(theta))
     grid = np.linspace(lo, hi, 4001) if hi > lo else np.array([lo])
     f = restoring(joint, grid)
@@ -93,6 +93,8 @@ class FreeVibration(Kind):
 
     def run_batch(self, cases: list[FreeVibrationStudy], backend: str | None = None) -> list[CaseResult | Exception]:
         """Fixed-step RK4 cases on one grid with the native backend advance together."""
+        from ..backends.native import simulate_batch
+
         sims = {c.simulation.model_dump(exclude={"time_limit"}) .__repr__() for c in cases}
         names = {backend or c.simulation.backend for c in cases}
         systems = [pendulum(c.model) for c in cases]

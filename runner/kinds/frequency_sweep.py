@@ -19,7 +19,7 @@ or ``hbm_H<n>`` (multi-harmonic continuation with Floquet stability, when asked 
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -34,16 +34,16 @@ from fmu_src.model import (
 )
 
 from ..analysis import hbm
-from ..analysis.forced.jumps import DEFAULT_RESOLUTION, refine_jump
-from ..analysis.forced.sweep import FrequencySweep, frequency_sweep
+from ..analysis.forced import DEFAULT_RESOLUTION
 from ..backends.base import Trajectory
 from ..study.quantities import Q
 from ..study.schema import JointSpec, StateSpec, Strict, StudyBase
-from ..analysis.forced import fmu_periods
-from ..analysis.forced.period_lanes import engine_for
 from . import TIME_DOMAIN, BatchedKind, CaseResult, Scalars, check_backend, register_kind
 from ._build import pendulum
 from .forced_response import initial_states
+
+if TYPE_CHECKING:  # the integrators (numba, scipy.integrate) load where a case runs: validate and schema skip them
+    from ..analysis.forced.sweep import FrequencySweep
 
 
 class SweepForcingSpec(Strict):
@@ -253,6 +253,8 @@ def refine_jumps(case: "FrequencySweepStudy", joint: PendulumJoint, sweep: Frequ
     continuation) and jump_d_minus_fold, all in rad/s; jump_d_amplitude_on [rad], the branch's
     amplitude at the bracket's end where it still exists (where the figure's jump arrow starts).
     """
+    from ..analysis.forced.jumps import refine_jump
+
     def col(a):
         return a.reshape(a.shape[0], -1)[:, lane]
 
@@ -351,6 +353,10 @@ class FrequencySweepKind(BatchedKind):
 
     def run_batch(self, cases: list[FrequencySweepStudy], backend: str | None = None) -> list[CaseResult | Exception]:
         """Sweeps on one frequency grid with one integration setting advance together."""
+        from ..analysis.forced import fmu_periods
+        from ..analysis.forced.period_lanes import engine_for
+        from ..analysis.forced.sweep import frequency_sweep
+
         check_backend(self, backend)
         joints = [_joint(c) for c in cases]
         same = {(c.frequencies, c.integration) for c in cases}

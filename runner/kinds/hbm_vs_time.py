@@ -37,10 +37,7 @@ from pydantic import Field
 
 from fmu_src.model import PolynomialTorque
 
-from ..analysis import hbm, mhbm
-from ..analysis.forced.measures import half_peak_to_peak, measure_trajectory
-from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory, integrate_periods
-from ..analysis.forced.settling import integrate_until_repeating
+from ..analysis import hbm
 from ..backends import Trajectory
 from ..study.schema import HarmonicSpec, JointSpec, StateSpec, Strict, StudyBase
 from . import NATIVE, CaseResult, Kind, Scalars, register_kind
@@ -91,6 +88,8 @@ def _one_term(co: hbm.DuffingCoefficients | None, omega: float) -> tuple[np.ndar
 def _period_map(joint, states: np.ndarray, steps: int, every: int) -> np.ndarray:
     """One forcing period from each column of ``states`` (2, n) by the compiled RK4 (``steps`` steps),
     sampled every ``every`` steps: shape (steps // every + 1, 2, n)."""
+    from ..analysis.forced.phase_integration import integrate_periods
+
     return integrate_periods(joint, states, 1, steps, sample_every=every, method="rk4").y
 
 
@@ -149,6 +148,11 @@ class HbmVsTime(Kind):
     backends = NATIVE
 
     def run_case(self, case: HbmVsTimeStudy, backend: str | None = None) -> CaseResult:
+        from ..analysis import mhbm
+        from ..analysis.forced.measures import half_peak_to_peak, measure_trajectory
+        from ..analysis.forced.phase_integration import TWO_PI, PhaseTrajectory
+        from ..analysis.forced.settling import integrate_until_repeating
+
         joint = pendulum(case.model, case.forcing)
         if float(joint.forcing.phase) != 0.0:
             raise ValueError("hbm_vs_time measures phases against cos(w t): give forcing.phase = 0")

@@ -28,7 +28,7 @@ error of a peak, ~(2 pi / steps_per_period)^2 / 8 of it.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 from pydantic import AfterValidator, Field, ValidationError, ValidationInfo, field_validator, model_validator
@@ -42,8 +42,10 @@ from ..study.quantities import Q
 from ..study.schema import HarmonicSpec, JointSpec, RangeSpec, Strict, StudyBase
 from . import NATIVE, CaseResult, Kind, Scalars, check_backend, register_kind
 from ._build import pendulum
-from ._regime_lanes import LaneResults, classify_lanes, response_labels
 from .forced_response import ForcedIntegrationSpec
+
+if TYPE_CHECKING:  # numba's kernels load where a map runs: validate and schema skip them
+    from ._regime_lanes import LaneResults
 
 MAX_AXIS = 1000  # points per axis; the grid's work (runner.study.work) is capped as well
 MAX_INITIAL = 16
@@ -316,6 +318,8 @@ class RegimeMapKind(Kind):
     backends = NATIVE  # the compiled tangent kernels of the model core
 
     def run_case(self, case: RegimeMapStudy, backend: str | None = None) -> CaseResult:
+        from ._regime_lanes import classify_lanes
+
         check_backend(self, backend)
         lanes = map_lanes(case)
         base = LaneSpec.model_validate(case.lane_base())
@@ -326,6 +330,8 @@ class RegimeMapKind(Kind):
 
     @staticmethod
     def _table(case: RegimeMapStudy, lanes: Lanes, r: LaneResults) -> Trajectory:
+        from ._regime_lanes import response_labels
+
         g = slice(0, lanes.n_grid)
         px, py = case.grid.x.parameter, case.grid.y.parameter
         units = axis_units(case)
@@ -348,6 +354,8 @@ class RegimeMapKind(Kind):
 
     @staticmethod
     def _scalars(case: RegimeMapStudy, lanes: Lanes, r: LaneResults) -> Scalars:
+        from ._regime_lanes import response_labels
+
         g = slice(0, lanes.n_grid)
         period, chaotic, escaped = r.period[g], r.chaotic[g], r.escaped[g]
         s = Scalars()

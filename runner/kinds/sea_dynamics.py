@@ -28,8 +28,6 @@ from pydantic import Field, model_validator
 from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
 
 from ..analysis import hbm
-from ..analysis.forced.sweep import frequency_sweep
-from ..analysis.power import invert_torque
 from ..analysis.sampled import refined_extreme, refined_max_abs
 from ..backends import Trajectory, get_backend
 from ..study.quantities import Q
@@ -161,6 +159,8 @@ class SeaDynamics(Kind):
 
     # -- time series ----------------------------------------------------------------------
     def _time_series(self, case: SeaDynamicsStudy, backend: str | None) -> CaseResult:
+        from ..analysis.power import invert_torque
+
         name = backend or case.simulation.backend
         if name != "native":
             raise ValueError(f"sea_dynamics runs on the native backend only; got {name!r}")
@@ -195,6 +195,8 @@ class SeaDynamics(Kind):
 
     # -- frequency response ---------------------------------------------------------------
     def _frequency_response(self, case: SeaDynamicsStudy) -> CaseResult:
+        from ..analysis.forced.sweep import frequency_sweep
+
         if case.motor_torque.type != "harmonic":
             raise ValueError("frequency_response needs motor_torque.type: harmonic (its frequency is the swept one)")
         grid = case.frequency_response

@@ -20,7 +20,6 @@ from pydantic import Field
 
 from fmu_src.model import CableGeometry, PolynomialTorque
 
-from ..analysis.cable_fit import fit_basis, fit_cubic
 from ..backends import Trajectory
 from ..study.quantities import Q
 from ..study.schema import CableTorqueSpec, Strict, StudyBase
@@ -64,6 +63,8 @@ class TorqueFit(Kind):
     backends = NATIVE
 
     def run_case(self, case: TorqueFitStudy, backend: str | None = None) -> CaseResult:
+        from ..analysis.cable_fit import fit_basis, fit_cubic
+
         spec, h = case.torque, case.fit.half_range
         law = torque_law(spec)
         fit = fit_cubic(law, h, case.fit.points)

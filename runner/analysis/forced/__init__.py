@@ -15,3 +15,7 @@
 Harmonic balance and its arclength continuation are in runner.analysis.hbm / mhbm; Lyapunov
 exponents in runner.analysis.lyapunov.
 """
+
+# rad/s: how finely ``jumps`` brackets a jump by default; here, not in jumps, so that the frequency_sweep
+# study schema reads it without importing the integrators (numba) that jumps needs
+DEFAULT_RESOLUTION = 1e-3

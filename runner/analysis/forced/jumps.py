@@ -21,9 +21,8 @@ from fmu_src.model import PendulumJoint
 from .measures import measure_trajectory
 from .phase_integration import integrate_periods
 from .poincare import scaled_strobe
+from . import DEFAULT_RESOLUTION
 from .shooting import SHOOT_REACH, SHOOT_TOL, shoot_orbit
-
-DEFAULT_RESOLUTION = 1e-3  # rad/s
 
 
 @dataclass(frozen=True)
