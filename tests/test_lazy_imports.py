@@ -66,3 +66,12 @@ def test_help_loads_neither_the_schemas_nor_the_integrators(run_cli, args):
     stdout, modules = run_cli(*args)
     assert stdout.startswith("usage: cjoint")
     assert heavy_in(modules) == [] and "pydantic" not in modules
+
+
+def test_a_cached_run_leaves_the_integrators_and_plots_unloaded(run_cli, tmp_path):
+    """A re-run whose case and figures are current reads results; it computes and draws nothing."""
+    study, out = "studies/thesis/fig2_5_torque_fit_N3_F20.yaml", str(tmp_path / "results")
+    run_cli("run", study, "--out", out, "-q")  # computes the case and draws its figures
+    stdout, modules = run_cli("run", study, "--out", out)
+    assert "1 reused" in stdout
+    assert heavy_in(modules) == []

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from fmu_src.model import System, rk4_grid, stack
 
@@ -22,6 +21,7 @@ def integrate_states(system: System, initial: np.ndarray, t: np.ndarray,
         states = rk4_grid(system.rhs, t, y0, step,
                           check=lambda tk, y: check_finite(tk, y, options.theta_bound))
         return np.moveaxis(states, 0, 1)
+    from scipy.integrate import solve_ivp  # ~0.5 s to import: not for RK4, nor for a run whose cases are all reused
 
     def escaped(t_now, y):  # terminal event: |theta| reached the bound; also where the deadline is checked
         check_deadline(t_now)
