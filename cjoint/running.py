@@ -38,7 +38,7 @@ def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *
     failed cases give a warning (their errors are in ``cjoint.load(s.folder)["error"]``);
     an interrupted run keeps the finished cases and raises KeyboardInterrupt.
     """
-    from runner.execution import RunOptions
+    from runner.execution import RunOptions, one_pool_per_run
     from runner.locations import check_executor, default_report_dir, is_url, out_location
     from runner.paths import REFERENCE_DIR
     from runner.preflight import load_checked_studies
@@ -62,7 +62,8 @@ def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *
                                  reference, out, local)[0]
     opts = RunOptions(executor=executor, workers=workers or os.cpu_count(), scheduler=scheduler, force=force,
                       backend=backend, progress=progress)
-    summary = run_study(study, out, opts, local)
+    with one_pool_per_run():  # the workers of this call only: they see its environment, and end with it
+        summary = run_study(study, out, opts, local)
     if summary.interrupted:
         raise KeyboardInterrupt(f"{summary.line()}: finished cases are kept; run again to resume")
     if report:

@@ -72,7 +72,7 @@ def handle(args) -> int:
 
 
 def _handle(args) -> int:
-    from ..execution import RunOptions
+    from ..execution import RunOptions, one_pool_per_run
     from ..preflight import load_checked_studies
     from ..progress import begin_run, finished_line
     from ..run import run_study
@@ -104,15 +104,16 @@ def _handle(args) -> int:
     worst = 0
     summaries = []
     begin_run([len(study.cases) for study in studies])
-    for study in studies:
-        summary = run_study(study, args.out, opts, local)
-        summaries.append((study, summary))
-        print(finished_line(summary.line()), flush=True)
-        if summary.interrupted:
-            print("interrupted: finished cases are kept; run again to resume")
-            return 130
-        if summary.failed:
-            worst = 1
+    with one_pool_per_run():  # the studies share the local workers, which end with the studies
+        for study in studies:
+            summary = run_study(study, args.out, opts, local)
+            summaries.append((study, summary))
+            print(finished_line(summary.line()), flush=True)
+            if summary.interrupted:
+                print("interrupted: finished cases are kept; run again to resume")
+                return 130
+            if summary.failed:
+                worst = 1
     if not args.no_report:
         _report(local or args.out, args.reference)
     if args.update_baseline:

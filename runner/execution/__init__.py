@@ -4,7 +4,8 @@
 - ``worker``: what runs in a worker (a chunk, batch by batch, each case's file written);
 - ``records``: what comes back (``CaseRecord``) and the manifest's fixed columns;
 - ``chunks``: how tasks are cut for the schedulers;
-- ``local_pool`` and ``dask_cluster``: the two executors, in ``EXECUTORS``;
+- ``local_pool`` and ``dask_cluster``: the two executors, in ``EXECUTORS`` (``one_pool_per_run``: a run's
+  studies share one local pool);
 - ``faults``: fault injection for the executors' tests.
 
 ``execute`` skips a case whose file exists with a matching key and runs the rest.
@@ -20,13 +21,13 @@ from ..store import StudyStore
 from .chunks import chunked
 from .dask_cluster import run_dask, start_local_cluster
 from .faults import FAULT_ENV
-from .local_pool import forkserver_context, run_local
+from .local_pool import forkserver_context, one_pool_per_run, run_local
 from .records import MANIFEST_COLUMNS, VOLATILE_COLUMNS, CaseRecord, Outcome
 from .tasks import CaseTask, RunOptions, case_key
 from .worker import reused_record, run_chunk, run_task
 
 __all__ = ["EXECUTORS", "FAULT_ENV", "MANIFEST_COLUMNS", "VOLATILE_COLUMNS", "CaseRecord", "CaseTask", "Outcome",
-           "RunOptions", "case_key", "chunked", "execute", "forkserver_context", "run_chunk", "run_task",
+           "RunOptions", "case_key", "chunked", "execute", "forkserver_context", "one_pool_per_run", "run_chunk", "run_task",
            "start_local_cluster"]
 
 #: executor name -> (chunks, options, on_mode) -> records; ``on_mode(mode, why)`` is told the store mode it chose

@@ -1,9 +1,17 @@
-"""The local executor: worker processes forked from a preloaded forkserver; a crash fails one case."""
+"""The local executor: worker processes forked from a preloaded forkserver; a crash fails one case.
+
+Within ``one_pool_per_run`` (a `cjoint run`, a ``cjoint.run`` call) every study uses one pool,
+started on the first study that needs it: a worker's start (its fork, its first imports and
+numba kernels loaded) is paid once per run, not once per study, which mattered once most
+studies took seconds. The pool never outlives the run, so a run's environment (e.g. the fault
+injection of the tests) reaches the workers of that run.
+"""
 
 from __future__ import annotations
 
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from typing import Any, Iterator
 
 from .records import CaseRecord
@@ -132,6 +140,79 @@ def stop_pool(pool: ProcessPoolExecutor) -> None:
                 process.join(STOP_GRACE_S)
 
 
+class _RunPool:
+    """A run's pool and its batch queue: started when a study first needs workers, kept for the next
+    study, ended (``stop``) when a crash broke it or Ctrl-C stopped it, so the next study starts a new one.
+
+    The queue is shared by the studies: a study that ends normally has read every batch from it
+    (a worker sends a chunk's batches before the chunk's result, ``worker.run_chunk``), and one that
+    ends otherwise ends the pool and the queue with it, so no batch of one study reaches the next."""
+
+    def __init__(self) -> None:
+        self.pool: ProcessPoolExecutor | None = None
+        self.batches: Any = None
+        self.workers = 0
+
+    def get(self, workers: int) -> tuple[ProcessPoolExecutor, Any]:
+        """The pool of ``workers`` processes (started lazily, one per chunk submitted while none is idle)."""
+        global _POOLS_STARTED
+        if self.pool is not None and self.workers != workers:
+            self.close()
+        if self.pool is None:
+            # a SimpleQueue: a worker writes each batch before it starts the next (no feeder thread that a
+            # crash in the next batch could cut off mid-message)
+            self.batches = forkserver_context().SimpleQueue()
+            self.pool, self.workers = _pool(workers, self.batches), workers
+            _POOLS_STARTED += 1
+        return self.pool, self.batches
+
+    def stop(self) -> None:
+        """End the pool now (broken, interrupted, or its study stopped early)."""
+        if self.pool is not None:
+            stop_pool(self.pool)
+        self._forget()
+
+    def close(self) -> None:
+        """End an idle pool: its workers exit when told, nothing is cut off."""
+        if self.pool is not None:
+            self.pool.shutdown(wait=True)
+        self._forget()
+
+    def _forget(self) -> None:
+        if self.batches is not None:
+            self.batches.close()
+        self.pool, self.batches, self.workers = None, None, 0
+
+
+_RUN: _RunPool | None = None  # the pool of the run in progress (``one_pool_per_run``)
+_POOLS_STARTED = 0  # shared pools started by this process (``pools_started``), for the tests of reuse
+
+
+def pools_started() -> int:
+    """How many local pools of studies (not of retried suspects) this process has started."""
+    return _POOLS_STARTED
+
+
+@contextmanager
+def one_pool_per_run() -> Iterator[None]:
+    """Within: the studies run by ``run_local`` share one pool, ended on leaving (at once on an error or
+    Ctrl-C). Nested uses share the outermost one's pool."""
+    global _RUN
+    if _RUN is not None:
+        yield
+        return
+    _RUN = run = _RunPool()
+    try:
+        yield
+    except BaseException:
+        run.stop()
+        raise
+    else:
+        run.close()
+    finally:
+        _RUN = None
+
+
 def run_local(chunks: list[list[CaseTask]], workers: int) -> Iterator[CaseRecord]:
     """Worker processes; a worker that dies (segfault, abort) fails only its own case.
 
@@ -140,8 +221,9 @@ def run_local(chunks: list[list[CaseTask]], workers: int) -> Iterator[CaseRecord
     A dying worker breaks the whole pool, and the pool cannot say which task killed it,
     so every case that was still pending is retried alone in a fresh process: the one
     that dies again is recorded as failed, the others complete (cases of batches that had
-    come back are done and kept). On Ctrl-C (or when the caller stops reading) the workers
-    are stopped at once (``stop_pool``).
+    come back are done and kept); the broken pool is ended, and the run's next study starts
+    another. On Ctrl-C (or when the caller stops reading) the workers are stopped at once
+    (``stop_pool``). Within ``one_pool_per_run`` the pool is the run's; outside, this study's.
     """
     if workers <= 1 or len(chunks) <= 1:
         for chunk in chunks:
@@ -150,12 +232,12 @@ def run_local(chunks: list[list[CaseTask]], workers: int) -> Iterator[CaseRecord
         return
     from ..interrupts import deferring_interrupts
 
+    run = _RUN if _RUN is not None else _RunPool()
+    own = run is not _RUN
     suspects: list[CaseTask] = []
-    # a SimpleQueue: a worker writes each batch before it starts the next (no feeder thread that a crash in
-    # the next batch could cut off mid-message)
-    delivered = _Delivered(forkserver_context().SimpleQueue())
-    pool = _pool(min(workers, len(chunks)), delivered.batches)
     try:
+        pool, batches = run.get(workers)
+        delivered = _Delivered(batches)
         with deferring_interrupts():  # submitting starts the workers: none may start unknown to the pool
             pending = {pool.submit(run_chunk, c): c for c in chunks}
         crashed = False  # after a crash the queue is read no more: the pool's other workers are being killed,
@@ -172,14 +254,15 @@ def run_local(chunks: list[list[CaseTask]], workers: int) -> Iterator[CaseRecord
                     suspects.extend(t for t in chunk if t.index not in delivered.cases)
                     continue
                 yield from delivered.new(records)
-        pool.shutdown(wait=True)
-        if not crashed:
-            yield from delivered.drain()
+        if crashed:
+            run.stop()
+        else:
+            yield from delivered.drain()  # every chunk is back, so every batch is in the queue
+            if own:
+                run.close()
     except BaseException:  # KeyboardInterrupt, or GeneratorExit when the caller stops
-        stop_pool(pool)
+        run.stop()
         raise
-    finally:
-        delivered.batches.close()
     for task in sorted(suspects, key=lambda t: t.index):
         alone = _pool(1)
         try:
