@@ -64,14 +64,14 @@ def test_the_studies_of_a_run_share_one_pool_and_each_run_starts_its_own(tmp_pat
 
 def test_a_crash_in_one_study_fails_its_case_only_and_the_next_study_gets_a_fresh_pool(tmp_path, monkeypatch):
     monkeypatch.setenv("CJOINT_FAULT_INJECT", "abort:first:2")
-    folder = _studies(tmp_path, "first", "second")
+    folder = _studies(tmp_path, "first", "second", "third")
     out = tmp_path / "res"
     before = pools_started()
     assert _run(folder, out) == 1
     assert _status(out, "first") == ["ok", "ok", "failed", "ok"]
     assert "worker process died" in pd.read_parquet(out / "first" / "cases.parquet").set_index("case").loc[2, "error"]
-    assert _status(out, "second") == ["ok"] * 4
-    assert pools_started() - before == 2  # the broken pool was replaced, once
+    assert _status(out, "second") == _status(out, "third") == ["ok"] * 4
+    assert pools_started() - before == 2  # the broken pool was replaced once, by one the later studies share
 
 
 def _group_alive(pgid: int) -> bool:
