@@ -2,13 +2,18 @@
 an FMU of the same interface whose fmi2DoStep does nothing (the C FMU built with
 -DCJ_EMPTY_STEP by the same build machinery), all in one run.
 
-    python benchmarks/bench_fmu.py [--steps N]
+    python benchmarks/bench_fmu.py [--steps N] [--internal]
 
 Each step is what a host does per communication point: fmi2DoStep then fmi2GetReal of the
 five outputs, with 10 and with 100 internal RK4 steps per 1 ms communication step. The
 empty FMU measures the call overhead of FMPy (ctypes) alone, so "minus empty" is the cost
 of the physics. Best of seven repeats; the ratios are what to compare between machines,
 not the absolute figures.
+
+Then the C FMU's internal RK4 alone: one fmi2DoStep over INTERNAL_PERIODS forcing periods of
+bench_sweep's joint (polynomial law, gravity off, inertia 1; 100 internal steps per period), against
+bench_sweep's hand-written numba loop on the same steps, in interleaved rounds (min and median of the
+per-round ratios): the per-call overhead of FMPy is then negligible.
 """
 
 from __future__ import annotations
@@ -26,8 +31,10 @@ sys.path.insert(0, str(ROOT))
 from fmu_src.fmu.interface import defaults  # noqa: E402
 from runner.backends.fmu import OUTPUT_NAMES, load_fmu  # noqa: E402
 from fmu_src.build import build_c_fmu, build_fmus, find_c_compiler  # noqa: E402
+from _common import machine  # noqa: E402
 
 H = 1e-3  # communication step [s]
+INTERNAL_PERIODS, INTERNAL_ROUNDS = 2000, 9
 
 
 def _time_steps(inst, steps: int, internal_step: float) -> float:
@@ -56,10 +63,54 @@ def measure(fmus: dict[str, Path], steps: dict[str, int], internal_step: float, 
     return {label: t * 1e6 for label, t in best.items()}
 
 
+def internal_rate(c_fmu: Path) -> None:
+    """The C FMU's internal RK4 steps per second against the hand loop (same law, same steps)."""
+    import numpy as np
+    from bench_sweep import A0, B0, SPP, T0, Y0, compiled_loop
+    w = 1.3
+    h = 2 * np.pi / w / SPP
+    steps = INTERNAL_PERIODS * SPP
+    params = {**defaults(), "inertia": 1.0, "damping": B0, "gravity_mode": 0, "torque_law": 0, "poly_a": A0,
+              "poly_y": Y0, "forcing_amplitude": T0, "forcing_frequency": w, "initial_angle": 0.0,
+              "internal_step": h}
+    inst = load_fmu(c_fmu).instantiate("bench_internal")
+    amps = np.empty(1)
+    omegas = np.array([w])
+    end = {}
+
+    def fmu() -> None:
+        inst.reset()
+        inst.initialize(params)
+        inst.step(0.0, steps * h)
+        end["fmu"] = inst.get(OUTPUT_NAMES[:1])[0]
+
+    def loop() -> None:
+        end["loop"] = compiled_loop(omegas, np.zeros(1), np.zeros(1), True, INTERNAL_PERIODS, SPP, amps)[0]
+
+    try:
+        fmu(), loop()
+        tf, tl = [], []
+        for _ in range(INTERNAL_ROUNDS):
+            for fn, ts in ((fmu, tf), (loop, tl)):
+                start = time.perf_counter()
+                fn()
+                ts.append(time.perf_counter() - start)
+    finally:
+        inst.free()
+    ratios = np.array(tf) / np.array(tl)
+    print(f"\nC FMU internal RK4: one fmi2DoStep of {steps:.0e} steps (bench_sweep's joint, w = {w}), "
+          f"{INTERNAL_ROUNDS} interleaved rounds")
+    print(f"  C FMU {min(tf) / steps * 1e9:.1f} ns/step (median {np.median(tf) / steps * 1e9:.1f}), hand numba loop "
+          f"{min(tl) / steps * 1e9:.1f} ns/step (median {np.median(tl) / steps * 1e9:.1f}); C / loop: "
+          f"min {ratios.min():.2f} x, median {np.median(ratios):.2f} x; final angles differ by "
+          f"{abs(end['fmu'] - end['loop']):.1e} rad")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--steps", type=int, default=2000, help="communication steps per repeat for the C FMUs "
                         "(the pythonfmu FMU takes a tenth of them; default 2000)")
+    parser.add_argument("--internal", action="store_true", help="only the C FMU's internal RK4 against the hand loop")
     args = parser.parse_args(argv)
     cc = find_c_compiler()
     if cc is None:
@@ -68,6 +119,10 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory(prefix="cjoint_bench_") as tmp:
         os.environ["CJOINT_FMU_CACHE"] = str(Path(tmp) / "cache")  # extractions go here, not to ~/.cache
         built = build_fmus(Path(tmp))
+        if args.internal:
+            internal_rate(built["c"])
+            print(machine())
+            return 0
         empty = build_c_fmu(Path(tmp), cc, model_identifier="CompliantJointEmpty", empty_step=True)
         fmus = {"empty step (C, -DCJ_EMPTY_STEP)": empty, "CompliantJoint.fmu (C)": built["c"],
                 "CompliantJointPy.fmu (pythonfmu)": built["py"]}
@@ -76,6 +131,8 @@ def main(argv: list[str] | None = None) -> int:
         for internal_step in (1e-4, 1e-5):
             times = measure(fmus, steps, internal_step)
             _report(times, round(H / internal_step))
+        internal_rate(built["c"])
+        print(machine())
     return 0
 
 

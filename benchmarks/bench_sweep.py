@@ -11,18 +11,21 @@ Two shapes of the same work (4e6 RK4 steps per direction):
   advanced together (the shape in which a batched path can amortise per-step overhead).
 
 Methods: the native batched path (fmu_src.model.compiled, serial and on all threads; and the
-vectorised numpy RK4 of forced.phase_integration.integrate_periods), a hand-written compiled RK4 loop for
-the same steps (one case at a time: the practical limit), and a per-case scipy solve_ivp
+vectorised numpy RK4 of compiled.numpy_forced_periods, the fallback without numba), a hand-written compiled
+RK4 loop for the same steps (one case at a time: the practical limit), and a per-case scipy solve_ivp
 DOP853 loop (rtol 1e-9, atol 1e-10; and at looser tolerances that match RK4's accuracy). The
 numpy path and solve_ivp are timed on a subset of points and extrapolated (printed as such).
 Accuracy: every method against DOP853 at rtol 1e-11 on the subset, from the same start states.
+The kernel alone: one case, KERNEL_PERIODS periods in one call of the (polynomial, gravity off) kernel
+against the hand loop on the same steps, in interleaved rounds (min and median of the per-round ratios).
 
-Run: python benchmarks/bench_sweep.py  (or benchmarks/run_all.py)
+Run: python benchmarks/bench_sweep.py [--kernel: the kernel-alone comparison only]  (or benchmarks/run_all.py)
 """
 
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 
@@ -30,7 +33,6 @@ from _common import best_of, machine, timed
 
 from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
 from fmu_src.model import compiled
-from runner.analysis.forced.phase_integration import integrate_periods
 
 import numba
 from scipy.integrate import solve_ivp
@@ -40,6 +42,7 @@ OMEGAS = np.linspace(0.5, 3.0, 200)
 PERIODS, SPP, SAMPLE, MEASURED = 200, 100, 10, 10  # amplitude = max |theta| over the last MEASURED periods
 SUBSET = (60, 140)  # sweep points timed with the slow methods (both directions)
 MATCHED_RTOL = (1e-6, 1e-7)  # DOP853 tolerances near the RK4 accuracy ("equal accuracy")
+KERNEL_PERIODS, KERNEL_ROUNDS, KERNEL_OMEGA = 2000, 9, 1.3
 
 
 def joint(freq) -> PendulumJoint:
@@ -130,6 +133,34 @@ def lanes_loop() -> np.ndarray:
     return amps
 
 
+def numpy_periods(freq, y0: np.ndarray, periods: int) -> np.ndarray:
+    """The vectorised numpy RK4 on the same steps (integrate_periods now takes the compiled path)."""
+    return compiled.numpy_forced_periods(joint(freq), np.array(y0, dtype=float), periods * SPP, SAMPLE,
+                                         2 * np.pi / SPP, 0.0)
+
+
+def kernel_alone() -> None:
+    """Per-step cost of the sweep kernel against the hand loop: one case, one call each, alternating."""
+    w = np.array([KERNEL_OMEGA])
+    amps = np.empty(1)
+    def kernel():
+        return compiled.rk4_forced_periods(joint(w), np.zeros(2), KERNEL_PERIODS, SPP, SPP, threads=1)
+    def loop():
+        return compiled_loop(w, np.zeros(1), np.zeros(1), True, KERNEL_PERIODS, SPP, amps)
+    kernel(), loop()
+    tk, tl = [], []
+    for _ in range(KERNEL_ROUNDS):
+        for fn, ts in ((kernel, tk), (loop, tl)):
+            t, _ = timed(fn)
+            ts.append(t)
+    ratios = np.array(tk) / np.array(tl)
+    steps = KERNEL_PERIODS * SPP
+    print(f"\nthe kernel alone: 1 case, {steps:.0e} RK4 steps per call, {KERNEL_ROUNDS} interleaved rounds")
+    print(f"  kernel {min(tk) / steps * 1e9:.1f} ns/step (median {np.median(tk) / steps * 1e9:.1f}), hand loop "
+          f"{min(tl) / steps * 1e9:.1f} ns/step (median {np.median(tl) / steps * 1e9:.1f}); kernel / loop: "
+          f"min {ratios.min():.2f} x, median {np.median(ratios):.2f} x")
+
+
 def dop853(w: float, y0: np.ndarray, rtol: float, atol: float) -> np.ndarray:
     """One case over PERIODS periods, sampled like the RK4 paths: (n, 2)."""
     n_out = PERIODS * SPP // SAMPLE
@@ -158,8 +189,7 @@ def main() -> None:
     # numpy batched path and per-case solve_ivp on the subset points, from the sweep's own start states
     n, n_sub = OMEGAS.size, len(SUBSET)
     pairs = [np.array([OMEGAS[i], OMEGAS[n - 1 - i]]) for i in SUBSET]
-    t_np, np_out = timed(lambda: [integrate_periods(joint(p), starts[i], PERIODS, SPP, SAMPLE, method="rk4").y
-                                  for p, i in zip(pairs, SUBSET)])
+    t_np, np_out = timed(lambda: [numpy_periods(p, starts[i], PERIODS) for p, i in zip(pairs, SUBSET)])
     times["batched numpy (extrapolated)"] = t_np * n / n_sub
     cases = [(p[d], starts[i][:, d]) for p, i in zip(pairs, SUBSET) for d in (0, 1)]
     t_ivp, ivp = timed(lambda: [dop853(w, y, 1e-9, 1e-10) for w, y in cases])
@@ -190,10 +220,12 @@ def main() -> None:
                         f"batched compiled, {threads} threads": lambda: lanes_batched(threads),
                         "compiled loop (limit)": lanes_loop})
     freq, y0 = lane_states()
-    t_np, _ = timed(lambda: integrate_periods(joint(freq), y0, lane_periods, SPP, SAMPLE, method="rk4"))
+    t_np, _ = timed(lambda: numpy_periods(freq, y0, lane_periods))
     times[f"batched numpy (extrapolated from {lane_periods} periods)"] = t_np * PERIODS / lane_periods
     times["solve_ivp DOP853 rtol 1e-9 per case (as above: same cases, same count)"] = t_ivp * 2 * n / len(cases)
     report("400 independent lanes (200 frequencies x 2 starts)", times, "compiled loop (limit)")
+    kernel_alone()
+    print(machine())
 
 
 def report(title: str, times: dict[str, float], limit: str) -> None:
@@ -209,4 +241,8 @@ def report(title: str, times: dict[str, float], limit: str) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    if "--kernel" in sys.argv[1:]:  # the kernel-alone comparison only
+        print(machine())
+        kernel_alone()
+    else:
+        main()

@@ -162,8 +162,14 @@ def joint_torque(law, p, d):
 
 
 @_jit()
-def _rhs(law, grav, p, s, th, om, phase):
-    """PendulumJoint.rhs; with ``phase`` the same ODE in tau = w t (time s/w, derivative / w)."""
+def _rhs(law, grav, p, s, th, om, phase, inv_i):
+    """PendulumJoint.rhs; with ``phase`` the same ODE in tau = w t (time s/w, derivative / w).
+
+    The division by the inertia is a multiplication by ``inv_i`` = 1/inertia, taken once per case: a
+    division is on the stage's dependency chain and costs several multiplications (with the divisions by
+    w, sixteen per RK4 step made the kernel 1.5x a hand loop). Exact for inertia 1 (the normalised
+    studies), rounding otherwise. The divisions by w stay: multiplying by 1/w changed a baseline study's
+    settle count (ch4_fig4_4b_gravity_only, whirling: 129 -> 156 periods) through rounding alone."""
     w = p[P_FREQ]
     t = s / w if phase else s
     force = p[P_AMP] * math.cos(w * t + p[P_PHASE]) + p[P_OFFSET]
@@ -173,19 +179,19 @@ def _rhs(law, grav, p, s, th, om, phase):
         g = p[P_MGL] * (th - (th * th * th) / 6.0)
     else:
         g = 0.0
-    acc = (force - p[P_DAMPING] * om - g - joint_torque(law, p, th)) / p[P_INERTIA]
+    acc = (force - p[P_DAMPING] * om - g - joint_torque(law, p, th)) * inv_i
     if phase:
         return om / w, acc / w
     return om, acc
 
 
 @_jit()
-def _rk4(law, grav, p, s, th, om, h, phase):
+def _rk4(law, grav, p, s, th, om, h, phase, inv_i):
     """rk4_step with the operation order of stepping.py."""
-    a1, b1 = _rhs(law, grav, p, s, th, om, phase)
-    a2, b2 = _rhs(law, grav, p, s + 0.5 * h, th + 0.5 * h * a1, om + 0.5 * h * b1, phase)
-    a3, b3 = _rhs(law, grav, p, s + 0.5 * h, th + 0.5 * h * a2, om + 0.5 * h * b2, phase)
-    a4, b4 = _rhs(law, grav, p, s + h, th + h * a3, om + h * b3, phase)
+    a1, b1 = _rhs(law, grav, p, s, th, om, phase, inv_i)
+    a2, b2 = _rhs(law, grav, p, s + 0.5 * h, th + 0.5 * h * a1, om + 0.5 * h * b1, phase, inv_i)
+    a3, b3 = _rhs(law, grav, p, s + 0.5 * h, th + 0.5 * h * a2, om + 0.5 * h * b2, phase, inv_i)
+    a4, b4 = _rhs(law, grav, p, s + h, th + h * a3, om + h * b3, phase, inv_i)
     return (th + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
             om + (h / 6.0) * (b1 + 2.0 * b2 + 2.0 * b3 + b4))
 
@@ -197,13 +203,14 @@ def _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j):
     its later samples NaN (the numpy path would carry inf/NaN on)."""
     th, om = y[j, 0], y[j, 1]
     p_j = p[j]
+    inv_i = 1.0 / p_j[P_INERTIA]
     for k in range(s0.shape[0]):
         if not (abs(th) <= bound and math.isfinite(om)):
             out[j, k, 0] = math.nan
             out[j, k, 1] = math.nan
             continue
         for i in range(nsteps[k]):
-            th, om = _rk4(law, grav, p_j, s0[k] + (base[k] + i) * h[k], th, om, h[k], phase)
+            th, om = _rk4(law, grav, p_j, s0[k] + (base[k] + i) * h[k], th, om, h[k], phase, inv_i)
         out[j, k, 0] = th
         out[j, k, 1] = om
     y[j, 0], y[j, 1] = th, om

@@ -55,6 +55,13 @@ static double gravity_torque(const cj_params *p, double th) {
 }
 
 static void plate(const cj_params *p, const cj_inputs *u, double t, double *thb, double *omb) {
+    if (p->base_amplitude == 0.0) {
+        /* No base motion (the usual case): skip the sin and cos, two of the three libm calls of each RK4
+         * stage (C cannot drop them itself, they may set errno). The same values up to the sign of a zero. */
+        *thb = u->angle;
+        *omb = u->velocity;
+        return;
+    }
     *thb = u->angle + p->base_amplitude * sin(p->base_frequency * t);
     *omb = u->velocity + p->base_amplitude * p->base_frequency * cos(p->base_frequency * t);
 }
