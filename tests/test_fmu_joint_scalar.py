@@ -35,3 +35,15 @@ def test_zero_span_returns_the_state_copied():
     y = np.array([0.1, 0.2])
     out = joint.advance(1.0, y, 1.0, PlateInputs())
     assert out is not y and np.array_equal(out, y)
+
+
+def test_a_blow_up_ends_in_a_non_finite_state_not_an_exception():
+    """Plain floats raise where numpy gives inf (x**3 overflow, math.sin(inf)); the slave discards the step
+    on a non-finite state, so advance must return one."""
+    values = {**defaults(), "gravity_mode": 1, "poly_y": 1e300, "internal_step": 1e-3}
+    joint = JointOnPlate.from_values(values)
+    y = joint.advance(0.0, np.array([1e5, 0.0]), 0.01, PlateInputs())
+    assert not np.all(np.isfinite(y))
+    with np.errstate(all="ignore"):
+        y_array = rk4_advance(lambda t, s: joint.rhs(t, s, PlateInputs()), 0.0, np.array([1e5, 0.0]), 0.01, 1e-3)
+    assert not np.all(np.isfinite(y_array))  # the array path blows up too: the same verdict

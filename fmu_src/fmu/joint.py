@@ -96,14 +96,17 @@ class JointOnPlate:
         h = span / n
         acc = self.scalar_acceleration(u)
         th, om = float(y[0]), float(y[1])
-        for i in range(n):
-            t = t0 + i * h
-            b1 = acc(t, th, om)
-            a2, b2 = om + 0.5 * h * b1, acc(t + 0.5 * h, th + 0.5 * h * om, om + 0.5 * h * b1)
-            a3, b3 = om + 0.5 * h * b2, acc(t + 0.5 * h, th + 0.5 * h * a2, om + 0.5 * h * b2)
-            a4, b4 = om + h * b3, acc(t + h, th + h * a3, om + h * b3)
-            th, om = (th + (h / 6.0) * (om + 2.0 * a2 + 2.0 * a3 + a4),
-                      om + (h / 6.0) * (b1 + 2.0 * b2 + 2.0 * b3 + b4))
+        try:
+            for i in range(n):
+                t = t0 + i * h
+                b1 = acc(t, th, om)
+                a2, b2 = om + 0.5 * h * b1, acc(t + 0.5 * h, th + 0.5 * h * om, om + 0.5 * h * b1)
+                a3, b3 = om + 0.5 * h * b2, acc(t + 0.5 * h, th + 0.5 * h * a2, om + 0.5 * h * b2)
+                a4, b4 = om + h * b3, acc(t + h, th + h * a3, om + h * b3)
+                th, om = (th + (h / 6.0) * (om + 2.0 * a2 + 2.0 * a3 + a4),
+                          om + (h / 6.0) * (b1 + 2.0 * b2 + 2.0 * b3 + b4))
+        except (OverflowError, ValueError):  # float ** overflowed, math.sin(inf): numpy would carry inf/NaN on
+            return np.array([math.nan, math.nan])
         return np.array([th, om])
 
     def scalar_acceleration(self, u: PlateInputs) -> Callable[[float, float, float], float]:
