@@ -66,23 +66,35 @@ static void plate(const cj_params *p, const cj_inputs *u, double t, double *thb,
     *omb = u->velocity + p->base_amplitude * p->base_frequency * cos(p->base_frequency * t);
 }
 
-void cj_rhs(const cj_params *p, const cj_inputs *u, double t, const double y[2], double dy[2]) {
+static double forcing_at(const cj_params *p, double t) {
+    if (p->forcing_amplitude == 0.0) return 0.0; /* unforced (the default): no cos; equal up to a zero's sign */
+    return p->forcing_amplitude * cos(p->forcing_frequency * t + p->forcing_phase);
+}
+
+/* cj_rhs with the forcing torque at t given: RK4's stages 2 and 3 share their time, and C may not merge
+ * the two cos calls itself (cos may set errno). */
+static void rhs_forced(const cj_params *p, const cj_inputs *u, double t, const double y[2], double forcing,
+                       double dy[2]) {
     double thb, omb;
     plate(p, u, t, &thb, &omb);
-    double forcing = p->forcing_amplitude * cos(p->forcing_frequency * t + p->forcing_phase);
     dy[0] = y[1];
     dy[1] = (u->torque + forcing - p->damping * (y[1] - omb) - cj_joint_torque_law(p, y[0] - thb)
              - gravity_torque(p, y[0])) / p->inertia;
 }
 
+void cj_rhs(const cj_params *p, const cj_inputs *u, double t, const double y[2], double dy[2]) {
+    rhs_forced(p, u, t, y, forcing_at(p, t), dy);
+}
+
 static void rk4_step(const cj_params *p, const cj_inputs *u, double t, double y[2], double h) {
     double k1[2], k2[2], k3[2], k4[2], s[2];
+    double f_half = forcing_at(p, t + 0.5 * h);
     int i;
     cj_rhs(p, u, t, y, k1);
     for (i = 0; i < 2; i++) s[i] = y[i] + (0.5 * h) * k1[i];
-    cj_rhs(p, u, t + 0.5 * h, s, k2);
+    rhs_forced(p, u, t + 0.5 * h, s, f_half, k2);
     for (i = 0; i < 2; i++) s[i] = y[i] + (0.5 * h) * k2[i];
-    cj_rhs(p, u, t + 0.5 * h, s, k3);
+    rhs_forced(p, u, t + 0.5 * h, s, f_half, k3);
     for (i = 0; i < 2; i++) s[i] = y[i] + h * k3[i];
     cj_rhs(p, u, t + h, s, k4);
     for (i = 0; i < 2; i++) y[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
