@@ -37,7 +37,9 @@ static double cable_length_slope(const cj_params *p, double th, double *slope) {
 
 static double cable_length(const cj_params *p, double th) { return cable_length_slope(p, th, NULL); }
 
-double cj_joint_torque_law(const cj_params *p, double d) {
+/* static inline (and the helpers below): gcc -O2 then inlines them into the RK4 stages; as calls they
+ * were a third of the step (103 -> 68 ns per step, standalone, polynomial law). */
+static inline double joint_torque_law(const cj_params *p, double d) {
     if (p->torque_law == CJ_LAW_CABLE) {
         double j1;
         double dl = cable_length_slope(p, d, &j1) - p->length_at_zero;
@@ -46,7 +48,9 @@ double cj_joint_torque_law(const cj_params *p, double d) {
     return p->poly_a * d + p->poly_y * (d * d * d);
 }
 
-static double gravity_torque(const cj_params *p, double th) {
+double cj_joint_torque_law(const cj_params *p, double d) { return joint_torque_law(p, d); }
+
+static inline double gravity_torque(const cj_params *p, double th) {
     switch (p->gravity_mode) {
     case CJ_GRAVITY_EXACT: return p->mgl * sin(th);
     case CJ_GRAVITY_TAYLOR: return p->mgl * (th - (th * th * th) / 6.0);
@@ -54,7 +58,7 @@ static double gravity_torque(const cj_params *p, double th) {
     }
 }
 
-static void plate(const cj_params *p, const cj_inputs *u, double t, double *thb, double *omb) {
+static inline void plate(const cj_params *p, const cj_inputs *u, double t, double *thb, double *omb) {
     if (p->base_amplitude == 0.0) {
         /* No base motion (the usual case): skip the sin and cos, two of the three libm calls of each RK4
          * stage (C cannot drop them itself, they may set errno). The same values up to the sign of a zero. */
@@ -73,12 +77,12 @@ static double forcing_at(const cj_params *p, double t) {
 
 /* cj_rhs with the forcing torque at t given: RK4's stages 2 and 3 share their time, and C may not merge
  * the two cos calls itself (cos may set errno). */
-static void rhs_forced(const cj_params *p, const cj_inputs *u, double t, const double y[2], double forcing,
-                       double dy[2]) {
+static inline void rhs_forced(const cj_params *p, const cj_inputs *u, double t, const double y[2], double forcing,
+                              double dy[2]) {
     double thb, omb;
     plate(p, u, t, &thb, &omb);
     dy[0] = y[1];
-    dy[1] = (u->torque + forcing - p->damping * (y[1] - omb) - cj_joint_torque_law(p, y[0] - thb)
+    dy[1] = (u->torque + forcing - p->damping * (y[1] - omb) - joint_torque_law(p, y[0] - thb)
              - gravity_torque(p, y[0])) / p->inertia;
 }
 
