@@ -143,8 +143,10 @@ def kernel_alone() -> None:
     """Per-step cost of the sweep kernel against the hand loop: one case, one call each, alternating."""
     w = np.array([KERNEL_OMEGA])
     amps = np.empty(1)
+
     def kernel():
         return compiled.rk4_forced_periods(joint(w), np.zeros(2), KERNEL_PERIODS, SPP, SPP, threads=1)
+
     def loop():
         return compiled_loop(w, np.zeros(1), np.zeros(1), True, KERNEL_PERIODS, SPP, amps)
     kernel(), loop()
