@@ -37,7 +37,9 @@ static double cable_length_slope(const cj_params *p, double th, double *slope) {
 
 static double cable_length(const cj_params *p, double th) { return cable_length_slope(p, th, NULL); }
 
-double cj_joint_torque_law(const cj_params *p, double d) {
+/* static inline (and the helpers below): gcc -O2 then inlines them into the RK4 stages; as calls they
+ * were a third of the step (103 -> 68 ns per step, standalone, polynomial law). */
+static inline double joint_torque_law(const cj_params *p, double d) {
     if (p->torque_law == CJ_LAW_CABLE) {
         double j1;
         double dl = cable_length_slope(p, d, &j1) - p->length_at_zero;
@@ -46,7 +48,9 @@ double cj_joint_torque_law(const cj_params *p, double d) {
     return p->poly_a * d + p->poly_y * (d * d * d);
 }
 
-static double gravity_torque(const cj_params *p, double th) {
+double cj_joint_torque_law(const cj_params *p, double d) { return joint_torque_law(p, d); }
+
+static inline double gravity_torque(const cj_params *p, double th) {
     switch (p->gravity_mode) {
     case CJ_GRAVITY_EXACT: return p->mgl * sin(th);
     case CJ_GRAVITY_TAYLOR: return p->mgl * (th - (th * th * th) / 6.0);
@@ -54,28 +58,47 @@ static double gravity_torque(const cj_params *p, double th) {
     }
 }
 
-static void plate(const cj_params *p, const cj_inputs *u, double t, double *thb, double *omb) {
+static inline void plate(const cj_params *p, const cj_inputs *u, double t, double *thb, double *omb) {
+    if (p->base_amplitude == 0.0) {
+        /* No base motion (the usual case): skip the sin and cos, two of the three libm calls of each RK4
+         * stage (C cannot drop them itself, they may set errno). The same values up to the sign of a zero. */
+        *thb = u->angle;
+        *omb = u->velocity;
+        return;
+    }
     *thb = u->angle + p->base_amplitude * sin(p->base_frequency * t);
     *omb = u->velocity + p->base_amplitude * p->base_frequency * cos(p->base_frequency * t);
 }
 
-void cj_rhs(const cj_params *p, const cj_inputs *u, double t, const double y[2], double dy[2]) {
+static double forcing_at(const cj_params *p, double t) {
+    if (p->forcing_amplitude == 0.0) return 0.0; /* unforced (the default): no cos; equal up to a zero's sign */
+    return p->forcing_amplitude * cos(p->forcing_frequency * t + p->forcing_phase);
+}
+
+/* cj_rhs with the forcing torque at t given: RK4's stages 2 and 3 share their time, and C may not merge
+ * the two cos calls itself (cos may set errno). */
+static inline void rhs_forced(const cj_params *p, const cj_inputs *u, double t, const double y[2], double forcing,
+                              double dy[2]) {
     double thb, omb;
     plate(p, u, t, &thb, &omb);
-    double forcing = p->forcing_amplitude * cos(p->forcing_frequency * t + p->forcing_phase);
     dy[0] = y[1];
-    dy[1] = (u->torque + forcing - p->damping * (y[1] - omb) - cj_joint_torque_law(p, y[0] - thb)
+    dy[1] = (u->torque + forcing - p->damping * (y[1] - omb) - joint_torque_law(p, y[0] - thb)
              - gravity_torque(p, y[0])) / p->inertia;
+}
+
+void cj_rhs(const cj_params *p, const cj_inputs *u, double t, const double y[2], double dy[2]) {
+    rhs_forced(p, u, t, y, forcing_at(p, t), dy);
 }
 
 static void rk4_step(const cj_params *p, const cj_inputs *u, double t, double y[2], double h) {
     double k1[2], k2[2], k3[2], k4[2], s[2];
+    double f_half = forcing_at(p, t + 0.5 * h);
     int i;
     cj_rhs(p, u, t, y, k1);
     for (i = 0; i < 2; i++) s[i] = y[i] + (0.5 * h) * k1[i];
-    cj_rhs(p, u, t + 0.5 * h, s, k2);
+    rhs_forced(p, u, t + 0.5 * h, s, f_half, k2);
     for (i = 0; i < 2; i++) s[i] = y[i] + (0.5 * h) * k2[i];
-    cj_rhs(p, u, t + 0.5 * h, s, k3);
+    rhs_forced(p, u, t + 0.5 * h, s, f_half, k3);
     for (i = 0; i < 2; i++) s[i] = y[i] + h * k3[i];
     cj_rhs(p, u, t + h, s, k4);
     for (i = 0; i < 2; i++) y[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
