@@ -107,7 +107,7 @@ def test_a_200_case_sweep_reads_a_sample_of_case_files(many, reads):
     assert (stored.manifest["status"] == "ok").sum() == 200
     paths = plot_study("free_vibration", stored)
     assert [p.name for p in paths] == ["free_vibration.png"] and paths[0].is_file()
-    assert len(reads) == common.MAX_LINES == 12  # (MAX_LINES: the name before MAX_PLOTTED_CASES; 200 reads then)
+    assert len(reads) == common.MAX_PLOTTED_CASES == 12  # (200 reads before the sample)
     assert len(set(reads)) == len(reads)  # each sampled case read once
 
 

@@ -10,7 +10,6 @@ from typing import Any, Callable, Iterable
 import numpy as np
 
 MAX_PLOTTED_CASES = 12  # overlaid cases per figure: more are unreadable, and each one is a case file read
-MAX_LINES = MAX_PLOTTED_CASES  # the name the report's claim figures use
 MAX_CASE_FIGURES = 16  # figures of a family drawn one per case: a 130-case study spent ~500 s drawing them all
 
 

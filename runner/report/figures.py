@@ -13,12 +13,12 @@ import numpy as np
 
 from ..reference.claim_results import ClaimResult
 from ..files import save_figure_atomically
-from ..plotting.common import MAX_LINES, axis_label, pyplot
+from ..plotting.common import MAX_PLOTTED_CASES, axis_label, pyplot
 
 
 def series_overlay(result: ClaimResult, path: Path) -> Path | None:
     """Reference, tube and result of a series claim (None when no case could be compared)."""
-    traces = [t for t in result.traces if t.comparison.n_points][:MAX_LINES]
+    traces = [t for t in result.traces if t.comparison.n_points][:MAX_PLOTTED_CASES]
     if not result.traces:  # nothing was read: no reference on a result grid to draw
         return None
     claim = result.claim
