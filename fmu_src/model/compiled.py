@@ -34,7 +34,7 @@ import numpy as np
 from .forcing import Harmonic
 from .stepping import rk4_grid, rk4_step
 from .systems import PendulumJoint
-from .torque import CableTorque, PolynomialTorque
+from .torque import CableTorque, PolynomialTorque, cable_length_and_slope
 
 try:  # optional dependency: without it the entry points below use the numpy path
     import numba
@@ -118,37 +118,8 @@ def pack(joint: PendulumJoint, extra_shape: tuple[int, ...] = ()) -> PackedJoint
 
 # --------------------------------------------------------------------------- the model, compiled
 
-@_jit()
-def _cable_length_and_slope(th, l3, lam, lam1):
-    """Cable length l(th) of CableGeometry.length (same expression order) and dl/dth by hand."""
-    l1 = lam * l3
-    a = 4.0 * lam1 * l3
-    s = math.sin(th)
-    c = math.cos(th)
-    l2sq = l1**2 + l3**2 - 2.0 * l1 * l3 * c
-    dl2sq = 2.0 * l1 * l3 * s
-    db = math.sqrt(l2sq - a * l1 * s)
-    eg = math.sqrt(l2sq + a * l1 * s)
-    lm = math.sqrt(4.0 * l2sq - 4.0 * a * l1 * s + a**2)
-    lp = math.sqrt(4.0 * l2sq + 4.0 * a * l1 * s + a**2)
-    u1 = (a - 2.0 * l1 * s) / lm
-    u2 = a / lm
-    v1 = (a + 2.0 * l1 * s) / lp
-    v2 = a / lp
-    beta = math.acos(u1) - math.acos(u2) + math.pi / 2
-    gamma = math.acos(v1) - math.acos(v2) + math.pi / 2
-    length = a * (beta + gamma) / 2.0 + db + eg
-    ddb = (dl2sq - a * l1 * c) / (2.0 * db)
-    deg = (dl2sq + a * l1 * c) / (2.0 * eg)
-    dlm = (4.0 * dl2sq - 4.0 * a * l1 * c) / (2.0 * lm)
-    dlp = (4.0 * dl2sq + 4.0 * a * l1 * c) / (2.0 * lp)
-    du1 = (-2.0 * l1 * c - u1 * dlm) / lm
-    du2 = -u2 * dlm / lm
-    dv1 = (2.0 * l1 * c - v1 * dlp) / lp
-    dv2 = -v2 * dlp / lp
-    dbeta = -du1 / math.sqrt(1.0 - u1 * u1) + du2 / math.sqrt(1.0 - u2 * u2)
-    dgamma = -dv1 / math.sqrt(1.0 - v1 * v1) + dv2 / math.sqrt(1.0 - v2 * v2)
-    return length, a * (dbeta + dgamma) / 2.0 + ddb + deg
+# the cable law's length and slope in plain floats, shared with the model's float path (torque.py)
+_cable_length_and_slope = _jit()(cable_length_and_slope)
 
 
 @_jit()

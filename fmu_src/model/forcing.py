@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .elementwise import as_number, cos, sin
 from .errors import require
 from .torque import ArrayLike
 
@@ -28,7 +29,7 @@ class Harmonic:
         require(np.asarray(self.frequency) >= 0, "forcing.frequency", ">= 0 rad/s", self.frequency)
 
     def value(self, t: ArrayLike) -> np.ndarray:
-        return self.amplitude * np.cos(self.frequency * np.asarray(t) + self.phase) + self.offset
+        return self.amplitude * cos(self.frequency * as_number(t) + self.phase) + self.offset
 
 
 @dataclass(frozen=True)
@@ -43,10 +44,10 @@ class BaseMotion:
         require(np.asarray(self.frequency) >= 0, "base.frequency", ">= 0 rad/s", self.frequency)
 
     def angle(self, t: ArrayLike) -> np.ndarray:
-        return self.amplitude * np.sin(self.frequency * np.asarray(t))
+        return self.amplitude * sin(self.frequency * as_number(t))
 
     def velocity(self, t: ArrayLike) -> np.ndarray:
-        return self.amplitude * self.frequency * np.cos(self.frequency * np.asarray(t))
+        return self.amplitude * self.frequency * cos(self.frequency * as_number(t))
 
     def acceleration(self, t: ArrayLike) -> np.ndarray:
         return -self.amplitude * self.frequency**2 * np.sin(self.frequency * np.asarray(t))

@@ -11,6 +11,7 @@ from typing import Literal
 
 import numpy as np
 
+from .elementwise import as_number, sin, zeros_like
 from .errors import require
 from .torque import ArrayLike
 
@@ -36,12 +37,12 @@ class Gravity:
         return 0.0 if self.mode == "off" else self.mass * self.g * self.length
 
     def torque(self, theta: ArrayLike) -> np.ndarray:
-        th = np.asarray(theta)
+        th = as_number(theta)
         if self.mode == "exact":
-            return self.mgl * np.sin(th)
+            return self.mgl * sin(th)
         if self.mode == "taylor":
             return self.mgl * (th - th**3 / 6.0)
-        return np.zeros_like(th, dtype=float)
+        return zeros_like(th)
 
     def potential(self, theta: ArrayLike) -> np.ndarray:
         th = np.asarray(theta)

@@ -14,6 +14,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from .elementwise import state
 from .errors import require
 from .forcing import BaseMotion, Harmonic
 from .gravity import Gravity
@@ -64,7 +65,7 @@ class PendulumJoint(System):
     def rhs(self, t, y):
         th, om = y[0], y[1]
         acc = (self.forcing.value(t) - self.damping * om - self.gravity.torque(th) - self.torque.torque(th)) / self.inertia
-        return np.stack([om, acc])
+        return state(om, acc)
 
     def energy(self, y: np.ndarray) -> np.ndarray:
         """Kinetic plus stored energy; conserved when damping and forcing are zero."""
@@ -101,7 +102,7 @@ class BaseExcitation(System):
         th, om = y[0], y[1]
         rel, rel_v = th - self.base.angle(t), om - self.base.velocity(t)
         acc = -(self.damping * rel_v + self.torque.torque(rel) + self.gravity.torque(th)) / self.inertia
-        return np.stack([om, acc])
+        return state(om, acc)
 
     def outputs(self, t, y):
         th, om = y[0], y[1]
@@ -145,7 +146,7 @@ class SeriesElastic(System):
         joint = self.torque.torque(thm - thp) + self.damping * (omm - omp)
         acc_m = (self.motor_torque.value(t) - joint) / self.motor_inertia
         acc_p = (joint - self.gravity.torque(thp)) / self.inertia
-        return np.stack([omp, acc_p, omm, acc_m])
+        return state(omp, acc_p, omm, acc_m)
 
     def outputs(self, t, y):
         thp, omp, thm, omm = y[0], y[1], y[2], y[3]
@@ -183,7 +184,7 @@ class SeaErrorEquation(System):
         e, ed = y[0], y[1]
         im, ip = self.motor_inertia, self.inertia
         acc = (ip * self.motor_torque.value(t) - self.damping * (im + ip) * ed - (im + ip) * self.torque.torque(e)) / (im * ip)
-        return np.stack([ed, acc])
+        return state(ed, acc)
 
 
 @dataclass(frozen=True)
@@ -206,7 +207,7 @@ class ParallelElastic(System):
         th, om = y[0], y[1]
         total = self.inertia + self.motor_inertia
         acc = (self.motor_torque.value(t) - self.damping * om - self.torque.torque(th) - self.gravity.torque(th)) / total
-        return np.stack([om, acc])
+        return state(om, acc)
 
     def outputs(self, t, y):
         th, om = y[0], y[1]

@@ -9,10 +9,14 @@ numpy arrays so that batched integrators can pass arrays of cases.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Protocol, Union
+
+import math
 
 import numpy as np
 
+from .elementwise import as_number
 from .errors import require
 
 ArrayLike = Union[float, np.ndarray]
@@ -40,7 +44,7 @@ class PolynomialTorque:
         require(np.isfinite(self.y), "torque.y", "a finite number", self.y)
 
     def torque(self, delta: ArrayLike) -> np.ndarray:
-        d = np.asarray(delta)
+        d = as_number(delta)
         return self.a * d + self.y * d**3
 
     def stiffness(self, delta: ArrayLike) -> np.ndarray:
@@ -100,10 +104,50 @@ class CableGeometry:
         th = np.asarray(theta, dtype=float)
         return (self.jacobian(th + h) - self.jacobian(th - h)) / (2.0 * h)
 
+    @cached_property
+    def rest_length(self) -> float:
+        """l(0), as the array path computes it (the compiled kernels' packed value too)."""
+        return float(self.length(0.0))
+
     def length_change(self, theta: ArrayLike) -> np.ndarray:
         """delta l = l(theta) - l(0)."""
         th = np.asarray(theta, dtype=float)
         return self.length(th) - self.length(np.zeros_like(th))
+
+
+def cable_length_and_slope(th: float, l3: float, lam: float, lam1: float) -> tuple[float, float]:
+    """Cable length l(th) of CableGeometry.length (same expression order) and dl/dth by hand, on floats.
+
+    The float path of CableTorque.torque and, compiled, the kernels' (fmu_src.model.compiled): the
+    slope is exact to ~1e-15 like the complex step of the array path, ~10x cheaper on one number."""
+    l1 = lam * l3
+    a = 4.0 * lam1 * l3
+    s = math.sin(th)
+    c = math.cos(th)
+    l2sq = l1**2 + l3**2 - 2.0 * l1 * l3 * c
+    dl2sq = 2.0 * l1 * l3 * s
+    db = math.sqrt(l2sq - a * l1 * s)
+    eg = math.sqrt(l2sq + a * l1 * s)
+    lm = math.sqrt(4.0 * l2sq - 4.0 * a * l1 * s + a**2)
+    lp = math.sqrt(4.0 * l2sq + 4.0 * a * l1 * s + a**2)
+    u1 = (a - 2.0 * l1 * s) / lm
+    u2 = a / lm
+    v1 = (a + 2.0 * l1 * s) / lp
+    v2 = a / lp
+    beta = math.acos(u1) - math.acos(u2) + math.pi / 2
+    gamma = math.acos(v1) - math.acos(v2) + math.pi / 2
+    length = a * (beta + gamma) / 2.0 + db + eg
+    ddb = (dl2sq - a * l1 * c) / (2.0 * db)
+    deg = (dl2sq + a * l1 * c) / (2.0 * eg)
+    dlm = (4.0 * dl2sq - 4.0 * a * l1 * c) / (2.0 * lm)
+    dlp = (4.0 * dl2sq + 4.0 * a * l1 * c) / (2.0 * lp)
+    du1 = (-2.0 * l1 * c - u1 * dlm) / lm
+    du2 = -u2 * dlm / lm
+    dv1 = (2.0 * l1 * c - v1 * dlp) / lp
+    dv2 = -v2 * dlp / lp
+    dbeta = -du1 / math.sqrt(1.0 - u1 * u1) + du2 / math.sqrt(1.0 - u2 * u2)
+    dgamma = -dv1 / math.sqrt(1.0 - v1 * v1) + dv2 / math.sqrt(1.0 - v2 * v2)
+    return length, a * (dbeta + dgamma) / 2.0 + ddb + deg
 
 
 @dataclass(frozen=True)
@@ -123,6 +167,9 @@ class CableTorque:
 
     def torque(self, delta: ArrayLike) -> np.ndarray:
         g = self.geometry
+        if isinstance(delta, float) and not any(isinstance(v, np.ndarray) for v in (self.N, self.k, self.F0, g.l3, g.lam, g.lam1)):
+            length, j1 = cable_length_and_slope(delta, g.l3, g.lam, g.lam1)
+            return (self.N**2 * self.k * (length - g.rest_length) + self.N * self.F0) * j1
         j1 = g.jacobian(delta)
         return (self.N**2 * self.k * g.length_change(delta) + self.N * self.F0) * j1
 

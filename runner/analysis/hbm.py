@@ -121,20 +121,33 @@ def _cubic_in_u(co: DuffingCoefficients, s: float, rhs: float) -> np.ndarray:
 
 
 def _positive_real_roots(coeffs: np.ndarray) -> np.ndarray:
-    """Real positive roots of a polynomial (leading zeros allowed), polished by Newton steps."""
+    """Real positive roots of a polynomial (leading zeros allowed), polished by Newton steps.
+
+    The polishing runs on plain floats (Horner, what ``np.polyval`` computes, in the same order):
+    called once per frequency of a curve, numpy's per-call overhead was most of a sweep's HBM time."""
     coeffs = np.trim_zeros(np.asarray(coeffs, dtype=float), "f")
     roots = np.roots(coeffs)
     scale = np.maximum(1.0, np.abs(roots))
-    cand = np.real(roots[np.abs(np.imag(roots)) <= 1e-7 * scale])
-    poly, dpoly = np.poly1d(coeffs), np.poly1d(coeffs).deriv()
+    cand = np.real(roots[np.abs(np.imag(roots)) <= 1e-7 * scale]).tolist()
+    c = coeffs.tolist()
+    n = len(c) - 1
+    dc = (coeffs[:-1] * np.arange(n, 0, -1)).tolist()  # np.polyder's coefficients
+
+    def horner(p: list[float], x: float) -> float:
+        y = 0.0
+        for pv in p:
+            y = y * x + pv
+        return y
+
+    size = max(abs(v) for v in c)
     out = []
     for r in cand:
         for _ in range(3):
-            d = dpoly(r)
+            d = horner(dc, r)
             if d == 0:
                 break
-            r = r - poly(r) / d
-        if r > 0 and abs(poly(r)) <= 1e-9 * max(1.0, np.max(np.abs(coeffs)) * max(1.0, r) ** (len(coeffs) - 1)):
+            r = r - horner(c, r) / d
+        if r > 0 and abs(horner(c, r)) <= 1e-9 * max(1.0, size * max(1.0, r) ** n):
             out.append(r)
     out = np.unique(np.round(np.sort(out), 14))
     return np.asarray(out, dtype=float)

@@ -72,6 +72,8 @@ def simulate_free_vibration(model: PendulumJoint, time: np.ndarray, theta0, omeg
 
     def rhs(t, flat):
         check_deadline(t)  # the case's time limit (runner.backends.base.time_limit)
+        if n == 1:  # one case on plain floats (fmu_src.model.elementwise): ~10x cheaper a call, the same numbers
+            return model.rhs(t, flat.tolist()).reshape(-1)
         return model.rhs(t, flat.reshape(2, n)).reshape(-1)
 
     sol = solve_ivp(rhs, (float(time[0]), float(time[-1])), y0.reshape(-1), method="DOP853",

@@ -29,6 +29,7 @@ import numpy as np
 from scipy.integrate import solve_ivp, trapezoid
 from scipy.optimize import newton
 
+from fmu_src.model import elementwise
 from fmu_src.model import (ModelParameterError, ParallelElastic, PolynomialTorque, SeriesElastic, TorqueLaw,
                            gravity_curvature, gravity_stiffness)
 
@@ -52,7 +53,8 @@ class SineMotion:
     def derivatives(self, t: np.ndarray) -> tuple[np.ndarray, ...]:
         """theta and its first four time derivatives at t, exactly."""
         A, w = self.amplitude, self.frequency
-        s, c = np.sin(w * np.asarray(t, dtype=float)), np.cos(w * np.asarray(t, dtype=float))
+        wt = w * (t if isinstance(t, float) else np.asarray(t, dtype=float))
+        s, c = elementwise.sin(wt), elementwise.cos(wt)
         return A * s, A * w * c, -A * w**2 * s, -A * w**3 * c, A * w**4 * s
 
 
@@ -170,9 +172,9 @@ def solve_sea_motor(system: SeriesElastic, motion: SineMotion, t_end: float, the
     """Motor trajectory of the SEA over [0, t_end]: LSODA on the error ODE (B > 0) or inversion (B = 0)."""
     s = system
     if s.damping > 0:
-        def rhs(t, e):
-            th, _, acc, *_ = motion.derivatives(t)
-            return (s.inertia * acc + s.gravity.torque(th) - s.torque.torque(e)) / s.damping
+        def rhs(t, e):  # on floats (fmu_src.model.elementwise): ~10x cheaper per call, the same numbers
+            th, _, acc, *_ = motion.derivatives(float(t))
+            return [(s.inertia * acc + s.gravity.torque(th) - s.torque.torque(float(e[0]))) / s.damping]
 
         def jac(t, e):
             return np.atleast_2d(-s.torque.stiffness(e) / s.damping)

@@ -21,22 +21,53 @@ def integrate_states(system: System, initial: np.ndarray, t: np.ndarray,
         states = rk4_grid(system.rhs, t, y0, step,
                           check=lambda tk, y: check_finite(tk, y, options.theta_bound))
         return np.moveaxis(states, 0, 1)
-    from scipy.integrate import solve_ivp  # ~0.5 s to import: not for RK4, nor for a run whose cases are all reused
+    return solve_on_grid(system.rhs, t, y0, options)
 
-    def escaped(t_now, y):  # terminal event: |theta| reached the bound; also where the deadline is checked
-        check_deadline(t_now)
-        return options.theta_bound - abs(y[0])
 
-    escaped.terminal = True
-    sol = solve_ivp(system.rhs, (float(t[0]), float(t[-1])), y0, method=_SCIPY_METHODS[options.method],
-                    t_eval=t, rtol=options.rtol, atol=options.atol, events=escaped, dense_output=False)
-    if sol.status == 1:
-        raise DivergenceError(f"|theta| exceeded the bound {options.theta_bound:g} rad at t = {sol.t_events[0][0]:.6g} s")
-    if sol.status != 0:
-        raise RuntimeError(f"{options.method} failed: {sol.message}")
-    if not np.all(np.isfinite(sol.y)):
+def float_rhs(rhs):
+    """``rhs`` called with the state as a list of floats: the model's functions then stay on plain floats
+    (fmu_src.model.elementwise), ~10x cheaper per call than on numpy scalars, the same numbers."""
+    return lambda t, y: rhs(t, y.tolist())
+
+
+def solve_on_grid(rhs, t: np.ndarray, y0: np.ndarray, options: SolverOptions) -> np.ndarray:
+    """States (n_state, len(t)) from scipy's adaptive solver ``options.method``: the loop of ``solve_ivp``
+    (the solver's steps, its dense output at the points of ``t`` each step passed) with the escape test
+    |theta| >= theta_bound as plain comparisons after each step instead of an event (solve_ivp's event
+    machinery cost ~25 us a step, a fifth of a long LSODA case). The same steps, the same samples, the
+    same escape time (the root of the dense output, found as solve_ivp finds an event's)."""
+    from scipy.integrate import DOP853, LSODA, RK45, Radau  # ~0.5 s to import: not for RK4, nor for reused cases
+    from scipy.optimize import brentq
+
+    solver_class = {"dop853": DOP853, "rk45": RK45, "radau": Radau, "lsoda": LSODA}[options.method]
+    bound = options.theta_bound
+    solver = solver_class(float_rhs(rhs), float(t[0]), y0, float(t[-1]), rtol=options.rtol, atol=options.atol)
+    check_deadline(float(t[0]))
+    inside = bound - abs(y0[0])  # solve_ivp's event value g = bound - |theta|: escape where its sign changes
+    pieces, done = [], 0
+    while True:
+        message = solver.step()
+        if solver.status == "failed":
+            raise RuntimeError(f"{options.method} failed: {message}")
+        now, y = solver.t, solver.y
+        check_deadline(now)
+        g = bound - abs(y[0])
+        if (inside <= 0 <= g) or (inside >= 0 >= g):
+            sol = solver.dense_output()
+            eps = 4 * np.finfo(float).eps
+            t_esc = brentq(lambda s: bound - abs(sol(s)[0]), solver.t_old, now, xtol=eps, rtol=eps)
+            raise DivergenceError(f"|theta| exceeded the bound {bound:g} rad at t = {t_esc:.6g} s")
+        inside = g
+        upto = int(np.searchsorted(t, now, side="right"))
+        if upto > done:
+            pieces.append(solver.dense_output()(t[done:upto]))
+            done = upto
+        if solver.status == "finished":
+            break
+    states = np.hstack(pieces)
+    if not np.all(np.isfinite(states)):
         raise DivergenceError("state became non-finite")
-    return sol.y
+    return states
 
 
 @register_backend("native")

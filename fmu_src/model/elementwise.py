@@ -1,0 +1,41 @@
+"""Elementary functions that keep one case of plain floats on plain floats.
+
+Why: scipy's adaptive solvers call a right-hand side with one state, two or four numbers, some
+10^5 times per case. Through numpy every number became a 0-d array and every operation a ufunc
+call (~1 us each), and ``np.stack`` of the result cost ~8 us: ~40 us per call against ~3 us on
+floats. The model's functions take either; these helpers pick ``math`` for a float (a
+``np.float64`` is one) and numpy for anything else. The arithmetic is the same IEEE operation in
+the same order either way, and numpy's float64 sin/cos/sqrt agree with the C library's here
+(tests/test_model_floats.py checks the right-hand sides on floats against those on arrays).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def as_number(x):
+    """x itself when it is a float, else ``np.asarray(x)`` (what the array path always did)."""
+    return x if isinstance(x, float) else np.asarray(x)
+
+
+def sin(x):
+    return math.sin(x) if isinstance(x, float) else np.sin(x)
+
+
+def cos(x):
+    return math.cos(x) if isinstance(x, float) else np.cos(x)
+
+
+def zeros_like(x):
+    """0.0 for a float, else ``np.zeros_like(x, dtype=float)``."""
+    return 0.0 if isinstance(x, float) else np.zeros_like(x, dtype=float)
+
+
+def state(*parts) -> np.ndarray:
+    """The derivative vector: ``np.stack(parts)``; for plain numbers one ``np.array`` (same values)."""
+    if all(isinstance(p, float) for p in parts):
+        return np.array(parts)
+    return np.stack(parts)
