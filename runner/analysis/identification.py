@@ -70,11 +70,16 @@ def simulate_free_vibration(model: PendulumJoint, time: np.ndarray, theta0, omeg
     n = params.size
     y0 = np.stack([np.broadcast_to(theta0, (n,)), np.broadcast_to(omega0, (n,))]).astype(float)
 
+    # Each lane on plain floats (fmu_src.model.elementwise): the same operations as on the (2, n) arrays, so
+    # the same numbers, at ~3 us a lane and call against ~40 us of numpy overhead per call for the few lanes
+    # here (1 for the residual, 1 + parameters for the Jacobian).
+    lanes = [_lane(model, i, params.shape) for i in range(n)]
+
     def rhs(t, flat):
         check_deadline(t)  # the case's time limit (runner.backends.base.time_limit)
-        if n == 1:  # one case on plain floats (fmu_src.model.elementwise): ~10x cheaper a call, the same numbers
-            return model.rhs(t, flat.tolist()).reshape(-1)
-        return model.rhs(t, flat.reshape(2, n)).reshape(-1)
+        y = flat.tolist()
+        out = [lane.rhs(t, [y[i], y[n + i]]) for i, lane in enumerate(lanes)]
+        return [d[0] for d in out] + [d[1] for d in out]
 
     sol = solve_ivp(rhs, (float(time[0]), float(time[-1])), y0.reshape(-1), method="DOP853",
                     t_eval=time, rtol=RTOL, atol=ATOL)
@@ -82,6 +87,13 @@ def simulate_free_vibration(model: PendulumJoint, time: np.ndarray, theta0, omeg
         raise RuntimeError(f"free-vibration simulation failed: {sol.message}")
     theta = sol.y.reshape(2, n, -1)[0]
     return theta[0] if params.ndim == 0 else theta
+
+
+def _lane(model: PendulumJoint, i: int, shape: tuple[int, ...]) -> PendulumJoint:
+    """Case i of a joint whose damping and torque coefficients may be arrays of ``shape``, as floats."""
+    pick = lambda v: float(np.broadcast_to(v, shape).reshape(-1)[i]) if shape else float(v)  # noqa: E731
+    return replace(model, damping=pick(model.damping), torque=replace(model.torque, a=pick(model.torque.a),
+                                                                      y=pick(model.torque.y)))
 
 
 def synthetic_record(model: PendulumJoint, time: np.ndarray, theta0: float, noise: float,

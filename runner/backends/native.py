@@ -36,10 +36,10 @@ def solve_on_grid(rhs, t: np.ndarray, y0: np.ndarray, options: SolverOptions) ->
     |theta| >= theta_bound as plain comparisons after each step instead of an event (solve_ivp's event
     machinery cost ~25 us a step, a fifth of a long LSODA case). The same steps, the same samples, the
     same escape time (the root of the dense output, found as solve_ivp finds an event's)."""
-    from scipy.integrate import DOP853, LSODA, RK45, Radau  # ~0.5 s to import: not for RK4, nor for reused cases
+    from scipy.integrate import DOP853, LSODA, RK45  # ~0.5 s to import: not for RK4, nor for reused cases
     from scipy.optimize import brentq
 
-    solver_class = {"dop853": DOP853, "rk45": RK45, "radau": Radau, "lsoda": LSODA}[options.method]
+    solver_class = {"dop853": DOP853, "rk45": RK45, "radau": _radau(), "lsoda": LSODA}[options.method]
     bound = options.theta_bound
     solver = solver_class(float_rhs(rhs), float(t[0]), y0, float(t[-1]), rtol=options.rtol, atol=options.atol)
     check_deadline(float(t[0]))
@@ -68,6 +68,31 @@ def solve_on_grid(rhs, t: np.ndarray, y0: np.ndarray, options: SolverOptions) ->
     if not np.all(np.isfinite(states)):
         raise DivergenceError("state became non-finite")
     return states
+
+
+def _radau():
+    """scipy's Radau with its dense LU solves calling LAPACK's getrs directly: ``scipy.linalg.lu_solve``
+    wraps the same call in ~60 us of argument handling (batch dispatch, array-API checks), per solve a
+    Newton iteration does; the same routine on the same arrays, so the same numbers."""
+    from scipy.integrate import Radau
+    from scipy.linalg.lapack import dgetrs, zgetrs
+
+    class DirectLuRadau(Radau):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            if isinstance(self.J, np.ndarray):  # dense Jacobian: LU from lu_factor, as Radau keeps it
+                self.solve_lu = _getrs_solve
+
+    def _getrs_solve(lu_piv, b):
+        lu, piv = lu_piv
+        b = np.asarray_chkfinite(b)  # lu_solve's check: a non-finite state fails as it did
+        getrs = zgetrs if np.iscomplexobj(lu) or np.iscomplexobj(b) else dgetrs
+        x, info = getrs(lu, piv, b, overwrite_b=True)
+        if info != 0:
+            raise ValueError(f"illegal value in {-info}th argument of internal getrs")
+        return x
+
+    return DirectLuRadau
 
 
 @register_backend("native")
