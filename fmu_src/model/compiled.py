@@ -351,6 +351,17 @@ def numpy_forced_periods(joint: PendulumJoint, y: np.ndarray, n_steps: int, samp
     return out
 
 
+def ready_target() -> None:
+    """Initialise numba's CPU target context (its registry of typing and lowering implementations), which
+    numba otherwise does on a process's first compile or cache load (~0.4 s). The runner's forkserver calls
+    it so that its forked workers inherit it (runner/kinds/_preload.py): it starts no thread and compiles
+    nothing, so a cold cache costs nothing more there (tests/test_preload_numba.py)."""
+    if numba is not None:
+        from numba.core.registry import cpu_target
+
+        cpu_target.target_context.refresh()
+
+
 def warm_up(threads: int | None = None) -> None:
     """Compile (or load from the disk cache) the kernel of the default joint (polynomial law, exact gravity)
     now, not inside the first timed call."""

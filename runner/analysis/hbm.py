@@ -120,13 +120,16 @@ def _cubic_in_u(co: DuffingCoefficients, s: float, rhs: float) -> np.ndarray:
     return np.array([k * k, 2.0 * k * p, p * p + co.B0**2 * s, -rhs])
 
 
-def _positive_real_roots(coeffs: np.ndarray) -> np.ndarray:
+def _positive_real_roots(coeffs: np.ndarray, roots: np.ndarray | None = None) -> np.ndarray:
     """Real positive roots of a polynomial (leading zeros allowed), polished by Newton steps.
 
-    The polishing runs on plain floats (Horner, what ``np.polyval`` computes, in the same order):
-    called once per frequency of a curve, numpy's per-call overhead was most of a sweep's HBM time."""
+    ``roots``: the polynomial's ``np.roots`` when the caller has them (``frequency_response`` finds a
+    whole curve's at once). The polishing runs on plain floats (Horner, what ``np.polyval`` computes,
+    in the same order): called once per frequency of a curve, numpy's per-call overhead was most of a
+    sweep's HBM time."""
     coeffs = np.trim_zeros(np.asarray(coeffs, dtype=float), "f")
-    roots = np.roots(coeffs)
+    if roots is None:
+        roots = np.roots(coeffs)
     scale = np.maximum(1.0, np.abs(roots))
     cand = np.real(roots[np.abs(np.imag(roots)) <= 1e-7 * scale]).tolist()
     c = coeffs.tolist()
@@ -188,13 +191,34 @@ def frequency_response(co: DuffingCoefficients, omegas: np.ndarray) -> Frequency
     """The one-term curve at every omega: amplitudes, phases and slow-flow stability."""
     omegas = np.asarray(omegas, dtype=float)
     amp = np.full((omegas.size, 3), np.nan)
-    for i, w in enumerate(omegas):
-        roots = amplitudes(co, w)
-        amp[i, : roots.size] = roots[:3]
+    squares = [float(w) ** 2 for w in omegas]  # as ``amplitudes`` squares each omega
+    cubics = [_cubic_in_u(co, s, co.T0**2) for s in squares]
+    for i, (coeffs, roots) in enumerate(zip(cubics, _roots_of_cubics(cubics))):
+        found = np.sqrt(_positive_real_roots(coeffs, roots))
+        amp[i, : found.size] = found[:3]
     ph = phase(co, omegas[:, None], amp)
     with np.errstate(invalid="ignore"):
         stable = _dG_du(co, amp**2, omegas[:, None] ** 2) > 0
     return FrequencyResponse(omega=omegas, amplitude=amp, phase=ph, stable=stable & np.isfinite(amp))
+
+
+def _roots_of_cubics(cubics: list[np.ndarray]) -> list[np.ndarray | None]:
+    """``np.roots`` of each cubic, with one eigenvalue call for all: the companion matrices np.roots
+    builds, stacked (LAPACK's geev on each, as np.roots calls it). None where np.roots would trim a
+    coefficient first (a zero leading or trailing one): that cubic goes through np.roots itself."""
+    if not cubics:
+        return []
+    p = np.array(cubics)
+    plain = (p[:, 0] != 0) & (p[:, -1] != 0)
+    out: list[np.ndarray | None] = [None] * len(cubics)
+    if plain.any():
+        q = p[plain]
+        companion = np.zeros((q.shape[0], 3, 3))
+        companion[:, 1, 0] = companion[:, 2, 1] = 1.0
+        companion[:, 0, :] = -q[:, 1:] / q[:, :1]
+        for i, r in zip(np.flatnonzero(plain), np.linalg.eigvals(companion)):
+            out[i] = r
+    return out
 
 
 def backbone(co: DuffingCoefficients, amplitude: float | np.ndarray) -> np.ndarray:

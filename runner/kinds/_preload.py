@@ -2,7 +2,9 @@
 local executor's pools and the runner's Dask LocalCluster fork their workers: every kind module,
 and what it imports (scipy, numba), is loaded once in the server, so each worker starts ready
 instead of paying ~2 s of imports for every pool, i.e. for every study of a ``cjoint run``. numba kernels are not run here: running one would start
-its thread pool in the server, and forked children must not inherit threads.
+its thread pool in the server, and forked children must not inherit threads. numba's CPU target is
+initialised here, though (``fmu_src.model.compiled.ready_target``): the ~0.4 s that a process's first compiled call spends there,
+before any kernel loads from the disk cache (~15 ms each), is then paid once, not by every worker.
 
 The kind modules import their integrators inside the functions that compute (so that ``cjoint validate``
 and ``schema`` never load numba or scipy.integrate); those imports are read from the modules' source
@@ -40,3 +42,6 @@ def compute_imports() -> list[str]:
 _kinds.load_kinds()
 for _name in compute_imports():
     importlib.import_module(_name)
+from fmu_src.model.compiled import ready_target  # noqa: E402
+
+ready_target()
