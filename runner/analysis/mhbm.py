@@ -136,8 +136,16 @@ class HarmonicBalance:
         phi = np.zeros((4, m))
         phi[0] = phi[3] = 1.0  # columns (dx, dv) of the identity: [x1, v1, x2, v2]
 
+        h = TWO_PI / steps
+        # The basis at every RK4 stage phase (i h, i h + h/2, i h + h, as rk4_step forms them), in one call:
+        # one call per stage cost most of this method; the rows are the values basis(tau) gives one at a time.
+        stage = [tau for i in range(steps) for tau in (i * h, i * h + 0.5 * h, i * h + h)]
+        rows = {tau: k for k, tau in enumerate(stage)}
+        table = self.basis(np.array(stage))
+
         def rhs(tau, y):
-            x = z @ self.basis(np.array(tau)).T
+            row = rows.get(tau)
+            x = z @ (table[row] if row is not None else self.basis(np.array(tau))).T
             k = tangent_stiffness(self.joint, x)
             out = np.empty_like(y)
             for c in (0, 2):
@@ -145,7 +153,6 @@ class HarmonicBalance:
                 out[c + 1] = (-k * y[c] - self.B0 * y[c + 1]) / w
             return out
 
-        h = TWO_PI / steps
         phi = rk4_phase_steps(rhs, phi, steps, h)
         mono = np.stack([np.stack([phi[0], phi[2]], -1), np.stack([phi[1], phi[3]], -1)], -2)  # (m, 2, 2)
         return np.linalg.eigvals(mono)
