@@ -30,6 +30,7 @@ Entry points, all taking a joint and states y0 of shape (2,) or (2, *batch):
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -72,7 +73,7 @@ class _Batch:
 
     def out(self, a: np.ndarray) -> np.ndarray:
         """(n_cases, *rest) -> (*rest, *batch), the convention of the numpy paths (batch trailing)."""
-        a = np.moveaxis(a, 0, -1)
+        a = a.transpose(tuple(range(1, a.ndim)) + (0,))  # np.moveaxis(a, 0, -1) without its ~40 us of checks
         return a.reshape(a.shape[:-1] + self.shape)
 
 
@@ -91,12 +92,38 @@ def _prepare(joint: PendulumJoint, y0: np.ndarray, steps_per_period: int, tau0: 
     n = packed.params.shape[0]
     y = np.broadcast_to(y0, (2,) + shape).reshape(2, n).T.copy(order="C")
     spp = int(steps_per_period)
-    return _Batch(packed.law, packed.gravity, coefficients(packed.params, packed.law), y, shape,
-                  packed.params[:, compiled.P_FREQ].copy(), forcing_table(float(tau0), spp), TWO_PI / spp, spp)
+    return _Batch(packed.law, packed.gravity, _coefficients(packed.params, packed.law), y, shape,
+                  packed.params[:, compiled.P_FREQ].copy(), _forcing_table(float(tau0), spp), TWO_PI / spp, spp)
+
+
+SMALL_BATCH = 64  # cases up to which a batch's coefficient table is kept for the next call with the same joint
+
+
+def _coefficients(params: np.ndarray, law: int) -> np.ndarray:
+    """``coefficients``, kept for small batches (by the parameter table's bytes): a sweep's Newton and jump
+    iterations call the kernels thousands of times on the same few joints, and the table's ~15 numpy
+    operations cost more than a short kernel call. The kernels only read it."""
+    if params.shape[0] > SMALL_BATCH:
+        return coefficients(params, law)
+    return _kept_coefficients(np.ascontiguousarray(params, dtype=float).tobytes(), params.shape[1], law)
+
+
+@functools.lru_cache(maxsize=256)
+def _kept_coefficients(table: bytes, columns: int, law: int) -> np.ndarray:
+    return coefficients(np.frombuffer(table).reshape(-1, columns), law)
+
+
+@functools.lru_cache(maxsize=64)
+def _forcing_table(tau0: float, steps_per_period: int) -> np.ndarray:
+    """``forcing_table``, kept: a sweep's Newton iterations make thousands of small kernel calls with the
+    same few (tau0, steps) pairs, each of which built it anew. The kernels only read it."""
+    return forcing_table(tau0, steps_per_period)
 
 
 def _parallel(b: _Batch, threads: int | None, periods: int | np.ndarray) -> bool:
     """Threads for a call of ``periods`` (per case, or for all) only where the work repays them."""
+    if b.q.shape[0] <= 1:  # one case never runs on threads: skip the count (most Newton calls have one lane)
+        return False
     steps = int(np.sum(np.broadcast_to(periods, (b.q.shape[0],)), dtype=np.int64)) * b.spp
     return compiled.parallel(threads, b.q.shape[0], steps)
 

@@ -36,6 +36,7 @@ def zeros_like(x):
 
 def state(*parts) -> np.ndarray:
     """The derivative vector: ``np.stack(parts)``; for plain numbers one ``np.array`` (same values)."""
-    if all(isinstance(p, float) for p in parts):
-        return np.array(parts)
-    return np.stack(parts)
+    for p in parts:  # a plain loop: all() over a generator cost a tenth of a float rhs call
+        if not isinstance(p, float):
+            return np.stack(parts)
+    return np.array(parts)
