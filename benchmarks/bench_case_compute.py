@@ -73,7 +73,8 @@ def main(argv: list[str]) -> int:
     if args.measure is not None:
         print(json.dumps(measure(args.measure.split(","))))
         return 0
-    names = args.studies.split(",") if args.studies else sorted(p.stem for p in (ROOT / "studies/thesis").glob("*.yaml"))
+    names = (args.studies.split(",") if args.studies
+             else sorted(p.stem for p in (ROOT / "studies/thesis").glob("*.yaml")))
     print(machine())
     times: dict[str, list[dict[str, list[float]]]] = {"old": [], "new": []}
     with tempfile.TemporaryDirectory(prefix="cjoint-bench-compute-") as tmp:

@@ -167,7 +167,8 @@ class CableTorque:
 
     def torque(self, delta: ArrayLike) -> np.ndarray:
         g = self.geometry
-        if isinstance(delta, float) and not any(isinstance(v, np.ndarray) for v in (self.N, self.k, self.F0, g.l3, g.lam, g.lam1)):
+        scalar_law = not any(isinstance(v, np.ndarray) for v in (self.N, self.k, self.F0, g.l3, g.lam, g.lam1))
+        if isinstance(delta, float) and scalar_law:  # one number: the float path (analytic slope)
             length, j1 = cable_length_and_slope(delta, g.l3, g.lam, g.lam1)
             return (self.N**2 * self.k * (length - g.rest_length) + self.N * self.F0) * j1
         j1 = g.jacobian(delta)
