@@ -12,6 +12,7 @@ the derivative of the law's potential.
 from __future__ import annotations
 
 import math
+import zlib
 
 import numpy as np
 import pytest
@@ -47,17 +48,20 @@ SYSTEMS = dict(systems())
 def test_rhs_on_floats_equals_rhs_on_arrays(name):
     system = SYSTEMS[name]
     n = len(system.state_names)
-    rng = np.random.default_rng(abs(hash(name)) % 2**32)
+    rng = np.random.default_rng(zlib.crc32(name.encode()))
     states = rng.uniform(-1.2, 1.2, (200, n))
     times = rng.uniform(0.0, 40.0, 200)
     batched = np.asarray(system.rhs(times, states.T))  # the array path, all states at once
-    tol = 1e-13 if "cable" in name else ULP_RTOL  # cable: analytic slope (floats) against the complex step
+    # cable: analytic slope (floats) against the complex step, both exact to ~1e-15 of the torque's size
+    # (a sum of terms can cancel to far less than that, hence a tolerance on the size of the column)
+    cable = "cable" in name
+    tol = 1e-13 if cable else ULP_RTOL
+    atol = 1e-13 * np.max(np.abs(batched), axis=1) if cable else 1e-300
     for k in range(states.shape[0]):
         on_floats = float_rhs(system.rhs)(float(times[k]), states[k])
         assert isinstance(on_floats, np.ndarray) and on_floats.shape == (n,)
-        np.testing.assert_allclose(on_floats, batched[:, k], rtol=tol, atol=1e-300)
-        np.testing.assert_allclose(on_floats, np.asarray(system.rhs(times[k], np.asarray(states[k]))),
-                                   rtol=tol, atol=1e-300)
+        for other in (batched[:, k], np.asarray(system.rhs(times[k], np.asarray(states[k])))):
+            assert np.all(np.abs(on_floats - other) <= atol + tol * np.abs(other)), (on_floats, other)
 
 
 def test_cable_torque_on_floats_is_the_derivative_of_its_potential():
