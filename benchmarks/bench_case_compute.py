@@ -68,6 +68,9 @@ def main(argv: list[str]) -> int:
     parser.add_argument("rev", nargs="?", default=os.environ.get("CJOINT_BENCH_BASE", "HEAD~1"))
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--studies", default="", help="comma-separated study names (default: all of studies/thesis)")
+    parser.add_argument("--old-source", default=None,
+                        help="an existing checkout of REV to run as the old side (its numba cache warm) instead of a "
+                             "fresh worktree")
     parser.add_argument("--measure", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.measure is not None:
@@ -78,8 +81,9 @@ def main(argv: list[str]) -> int:
     print(machine())
     times: dict[str, list[dict[str, list[float]]]] = {"old": [], "new": []}
     with tempfile.TemporaryDirectory(prefix="cjoint-bench-compute-") as tmp:
-        old = Path(tmp) / "old"
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "-q", "--detach", str(old), args.rev], check=True)
+        old = Path(args.old_source) if args.old_source else Path(tmp) / "old"
+        if not args.old_source:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "-q", "--detach", str(old), args.rev], check=True)
         try:
             for k in range(args.rounds):
                 for side, source in (("old", old), ("new", ROOT)):
@@ -90,7 +94,8 @@ def main(argv: list[str]) -> int:
                           f"{sum(v[0] for v in got.values()):.1f} s (load {load:.2f} .. {os.getloadavg()[0]:.2f})",
                           flush=True)
         finally:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], check=False)
+            if not args.old_source:
+                subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], check=False)
 
     def stats(side: str, name: str, which: int) -> tuple[float, float]:
         values = [r[name][which] for r in times[side] if name in r]
