@@ -165,10 +165,15 @@ class CableTorque:
         require(np.asarray(self.k) > 0, "torque.k", "> 0 N/m", self.k)
         require(np.asarray(self.F0) >= 0, "torque.F0", ">= 0 N", self.F0)
 
+    @cached_property
+    def _scalar_law(self) -> bool:
+        """No parameter is an array: a float deflection can take the float path."""
+        g = self.geometry
+        return not any(isinstance(v, np.ndarray) for v in (self.N, self.k, self.F0, g.l3, g.lam, g.lam1))
+
     def torque(self, delta: ArrayLike) -> np.ndarray:
         g = self.geometry
-        scalar_law = not any(isinstance(v, np.ndarray) for v in (self.N, self.k, self.F0, g.l3, g.lam, g.lam1))
-        if isinstance(delta, float) and scalar_law:  # one number: the float path (analytic slope)
+        if isinstance(delta, float) and self._scalar_law:  # one number: the float path (analytic slope)
             length, j1 = cable_length_and_slope(delta, g.l3, g.lam, g.lam1)
             return (self.N**2 * self.k * (length - g.rest_length) + self.N * self.F0) * j1
         j1 = g.jacobian(delta)
