@@ -2,7 +2,8 @@
 
 pint is used because it is the well-kept unit library for Python: it parses compound
 units ("N*mm*s/rad"), knows radians as dimensionless, and gives precise errors. It is
-imported lazily so that `cjoint --help` does not pay for it.
+imported lazily, and only for spellings outside ``KNOWN_FACTORS`` (pint's factors of the usual spellings of the
+project's units, checked against pint by a test), so that `cjoint --help` and `validate` do not pay for it.
 
 pint evaluates its input as arithmetic, so ``"9**9**9 kg"`` would compute a number with
 hundreds of millions of digits. Before pint sees a string it is split here into a number
@@ -26,6 +27,78 @@ _TOKEN = re.compile(r"\s+|\*\*|\^|\*|/|\(|\)|[A-Za-z_µμΩ°%][A-Za-z0-9_µμΩ
 
 
 _NAME = r"[A-Za-z_µμΩ°%][A-Za-z0-9_µμΩ°]*"
+
+
+#: The units of study fields (and of measured records' columns) in SI, and the spellings of each written with its
+#: length in m, mm or cm, mass in kg or g, angle in rad or deg and time in s or ms (``KNOWN_SPELLINGS``).
+KNOWN_TARGETS = ("N", "N*m", "N*m*s/rad", "N*m/rad", "N*m/rad^3", "N/m", "kg", "kg*m^2", "m", "m/s^2", "rad",
+                 "rad/s", "s")
+KNOWN_SPELLINGS = {"m": ("m", "mm", "cm"), "kg": ("kg", "g"), "s": ("s", "ms"), "rad": ("rad", "deg")}
+
+#: pint's conversion factor of each known spelling to its SI unit, ``Quantity(1.0, unit).to(target).magnitude``:
+#: what pint multiplies the number by (``value * factor``), so a value read through this table is the float pint
+#: gives. Validating the project's studies then needs no unit registry (pint's import and registry cost ~1 s of
+#: `cjoint validate`); anything not listed, and every error, goes through pint as before.
+#: tests/test_unit_table.py rebuilds this table from pint and checks every entry bitwise; regenerate it from
+#: there when pint changes a definition.
+KNOWN_FACTORS: dict[tuple[str, str], float] = {
+    ("N", "N"): 1.0,
+    ("N*m", "N*m"): 1.0,
+    ("N*mm", "N*m"): 0.001,
+    ("N*cm", "N*m"): 0.01,
+    ("N*m*s/rad", "N*m*s/rad"): 1.0,
+    ("N*m*s/deg", "N*m*s/rad"): 57.29577951308232,
+    ("N*m*ms/rad", "N*m*s/rad"): 0.001,
+    ("N*m*ms/deg", "N*m*s/rad"): 0.057295779513082325,
+    ("N*mm*s/rad", "N*m*s/rad"): 0.001,
+    ("N*mm*s/deg", "N*m*s/rad"): 0.057295779513082325,
+    ("N*mm*ms/rad", "N*m*s/rad"): 1e-06,
+    ("N*mm*ms/deg", "N*m*s/rad"): 5.729577951308232e-05,
+    ("N*cm*s/rad", "N*m*s/rad"): 0.01,
+    ("N*cm*s/deg", "N*m*s/rad"): 0.5729577951308232,
+    ("N*cm*ms/rad", "N*m*s/rad"): 1e-05,
+    ("N*cm*ms/deg", "N*m*s/rad"): 0.0005729577951308233,
+    ("N*m/rad", "N*m/rad"): 1.0,
+    ("N*m/deg", "N*m/rad"): 57.29577951308232,
+    ("N*mm/rad", "N*m/rad"): 0.001,
+    ("N*mm/deg", "N*m/rad"): 0.057295779513082325,
+    ("N*cm/rad", "N*m/rad"): 0.01,
+    ("N*cm/deg", "N*m/rad"): 0.5729577951308232,
+    ("N*m/rad^3", "N*m/rad^3"): 1.0,
+    ("N*m/deg^3", "N*m/rad^3"): 188090.94881441942,
+    ("N*mm/rad^3", "N*m/rad^3"): 0.001,
+    ("N*mm/deg^3", "N*m/rad^3"): 188.09094881441942,
+    ("N*cm/rad^3", "N*m/rad^3"): 0.01,
+    ("N*cm/deg^3", "N*m/rad^3"): 1880.9094881441943,
+    ("N/m", "N/m"): 1.0,
+    ("N/mm", "N/m"): 1000.0,
+    ("N/cm", "N/m"): 100.0,
+    ("kg", "kg"): 1.0,
+    ("g", "kg"): 0.001,
+    ("kg*m^2", "kg*m^2"): 1.0,
+    ("kg*mm^2", "kg*m^2"): 1e-06,
+    ("kg*cm^2", "kg*m^2"): 0.0001,
+    ("g*m^2", "kg*m^2"): 0.001,
+    ("g*mm^2", "kg*m^2"): 1e-09,
+    ("g*cm^2", "kg*m^2"): 1.0000000000000001e-07,
+    ("m", "m"): 1.0,
+    ("mm", "m"): 0.001,
+    ("cm", "m"): 0.01,
+    ("m/s^2", "m/s^2"): 1.0,
+    ("m/ms^2", "m/s^2"): 1000000.0,
+    ("mm/s^2", "m/s^2"): 0.001,
+    ("mm/ms^2", "m/s^2"): 1000.0,
+    ("cm/s^2", "m/s^2"): 0.01,
+    ("cm/ms^2", "m/s^2"): 10000.0,
+    ("rad", "rad"): 1.0,
+    ("deg", "rad"): 0.017453292519943295,
+    ("rad/s", "rad/s"): 1.0,
+    ("rad/ms", "rad/s"): 1000.0,
+    ("deg/s", "rad/s"): 0.017453292519943295,
+    ("deg/ms", "rad/s"): 17.453292519943297,
+    ("s", "s"): 1.0,
+    ("ms", "s"): 0.001,
+}
 
 
 class UnitError(ValueError):
@@ -145,6 +218,10 @@ def _string_to_si(value: str, unit: str) -> float:
     number = _NUMBER.fullmatch(value)
     if number and not number.group(2):  # YAML 1.1 reads "1e-3" as a string: a bare number is SI as it stands
         return _finite(float(value), value)
+    magnitude, text = split_quantity(value)
+    factor = KNOWN_FACTORS.get((text, unit))
+    if factor is not None:  # pint's own factor: the same float without loading pint
+        return _finite(magnitude * factor, value)
     q = _quantity(value)
     if not q.dimensionality == _dimensionality(unit):
         raise UnitError(f"{_clip(value)!r} is not a quantity in {unit} (dimension {q.dimensionality} "

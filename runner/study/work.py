@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+import re
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -172,10 +173,8 @@ def check_angle_record(path: Path) -> int:
 
 @lru_cache(maxsize=32)
 def _checked_rows(path: str, mtime_ns: int, size: int) -> int:  # keyed by mtime and size: an edit re-checks
-    from ..analysis.identification import read_angle_record
-
     try:
-        time, theta = read_angle_record(path)
+        time, theta = read_record(path)
     except (ValueError, KeyError, OSError, UnicodeDecodeError, ArithmeticError) as exc:
         raise ValueError(f"data file {path!r}: {_short(exc, path)}") from None
     except Exception as exc:  # noqa: BLE001 - a parser's or unit library's own error type: still the file's fault
@@ -192,6 +191,94 @@ def _checked_rows(path: str, mtime_ns: int, size: int) -> int:  # keyed by mtime
         row = int(np.flatnonzero(step <= 0)[0]) + 2
         raise ValueError(f"data file {path!r}: time does not increase strictly (data row {row})")
     return int(time.size)
+
+
+def read_record(path: str) -> tuple[np.ndarray, np.ndarray]:
+    """(time [s], theta [rad]) of a record as the kind reads it (``identification.read_angle_record``).
+
+    A plain record is read here without pandas (~0.7 s of `cjoint validate` to import): a UTF-8 CSV of ASCII
+    numbers, ``#`` comment lines, a header of distinct ``name`` or ``name [unit]`` cells naming time and theta,
+    every row as long as the header, every value finite; or a Parquet file whose time and theta are float or
+    integer columns without nulls. Anything else — and so every file that has something to complain about but
+    its units, row count or order of time — is read by read_angle_record itself, which says what is wrong.
+    """
+    plain = _plain_csv(path) if path.lower().endswith(".csv") else _plain_parquet(path)
+    if plain is None:
+        from ..analysis.identification import read_angle_record
+
+        return read_angle_record(path)
+    from ..units import to_si
+
+    columns, units = plain
+    # in SI as read_angle_record converts them: the factor to_si gives, times the column (SI when no unit)
+    return tuple(columns[name] * (to_si(f"1 {units[name]}", si) if units[name] else 1.0)  # type: ignore[return-value]
+                 for name, si in (("time", "s"), ("theta", "rad")))
+
+
+_CSV_TEXT = re.compile(r"[\x20-\x7e\n]*")  # printable ASCII and newlines: no quotes' or encodings' subtleties left
+_CSV_NUMBER = r" *[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)? *"
+# an integer of more digits than pandas is sure to read as int64 (then as the same float as here)
+_LONG_INTEGER = re.compile(r"(?<![\d.eE])\d{16,}(?![\d.eE])")
+_CSV_HEADER = re.compile(r"\s*(?P<name>.*?)\s*\[(?P<unit>[^\]]*)\]\s*")  # as reference_data's header of "name [unit]"
+
+
+def _plain_csv(path: str) -> tuple[dict[str, np.ndarray], dict[str, str]] | None:
+    """Columns time and theta and their units of a plain CSV record; None when it is not plain."""
+    try:
+        text = Path(path).read_bytes().decode("utf-8").replace("\r\n", "\n")
+    except (OSError, UnicodeDecodeError):
+        return None
+    if not _CSV_TEXT.fullmatch(text) or '"' in text:
+        return None
+    lines = [line for line in text.split("\n") if not line.startswith("#")]
+    if lines and lines[-1] == "":
+        lines.pop()  # the newline ending the last line
+    if not lines or any(not line.strip() or "#" in line for line in lines):
+        return None  # blank lines and comments after values: pandas's rules, not restated here
+    cells = [cell.lstrip(" ") for cell in lines[0].split(",")]
+    names, units = [], {}
+    for cell in cells:
+        m = _CSV_HEADER.fullmatch(cell)
+        name, unit = (m["name"], m["unit"].strip()) if m else (cell.strip(), "")
+        names.append(name)
+        units[name] = unit
+    if len(set(names)) != len(names) or len(set(cells)) != len(cells) or not {"time", "theta"} <= set(names):
+        return None
+    row = re.compile(",".join([_CSV_NUMBER] * len(names)))
+    rows = lines[1:]
+    if not all(row.fullmatch(line) and len(line) < 64 * len(names) for line in rows):
+        return None
+    body = "\n".join(rows)
+    if _LONG_INTEGER.search(body):
+        return None
+    values = np.array(body.replace(",", " ").split(), dtype=float).reshape(len(rows), len(names))
+    if not np.all(np.isfinite(values)):
+        return None
+    return {name: values[:, names.index(name)] for name in ("time", "theta")}, units
+
+
+def _plain_parquet(path: str) -> tuple[dict[str, np.ndarray], dict[str, str]] | None:
+    """Columns time and theta (float or integer, no nulls) and their field units of a Parquet record, or None."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    try:
+        schema = pq.read_schema(path)
+        names = schema.names
+        if len(set(names)) != len(names) or not {"time", "theta"} <= set(names):
+            return None
+        fields = {name: schema.field(name) for name in ("time", "theta")}
+        if not all(pa.types.is_floating(f.type) or pa.types.is_integer(f.type) for f in fields.values()):
+            return None
+        table = pq.read_table(path)  # every column, as the kind reads it: a broken one is read_angle_record's to report
+    except (OSError, ValueError, pa.ArrowException):
+        return None
+    if any(table.column(name).null_count for name in fields):
+        return None
+    columns = {name: table.column(name).to_numpy().astype(float) for name in fields}
+    if any(np.abs(c).max(initial=0) >= 2**53 for name, c in columns.items() if pa.types.is_integer(fields[name].type)):
+        return None
+    return columns, {name: (f.metadata or {}).get(b"unit", b"").decode() for name, f in fields.items()}
 
 
 def record_rows(value: str) -> int:
