@@ -17,6 +17,9 @@ import pytest
 from conftest import ROOT
 
 HEAVY = ("numba", "scipy.integrate", "matplotlib", "fmpy", "dask")
+# what reading results costs (`import pandas, pyarrow.parquet`) and pint's unit registry: validation needs neither
+# (the usual unit spellings have pint's factors in runner.units.KNOWN_FACTORS; a plain record is read without pandas)
+READERS = ("pandas", "pyarrow", "pint")
 # `python -m runner.cli ARGS` that records sys.modules when the command has finished (atexit runs after sys.exit)
 PROBE = """
 import atexit, json, runpy, sys
@@ -40,25 +43,26 @@ def run_cli(tmp_path):
     return run
 
 
-def heavy_in(modules: set[str]) -> list[str]:
-    return sorted(m for m in modules if any(m == h or m.startswith(h + ".") for h in HEAVY))
+def heavy_in(modules: set[str], heavy: tuple[str, ...] = HEAVY) -> list[str]:
+    return sorted(m for m in modules if any(m == h or m.startswith(h + ".") for h in heavy))
 
 
-def test_schema_leaves_the_integrators_unloaded(run_cli):
+def test_schema_leaves_the_integrators_and_readers_unloaded(run_cli):
     stdout, modules = run_cli("schema")
     assert {"pydantic", "runner.kinds.forced_response", "runner.kinds.regime_map"} <= modules  # the log is read
     assert '"cjoint study file"' in stdout
-    assert heavy_in(modules) == []
+    assert heavy_in(modules, HEAVY + READERS) == []
 
 
-def test_validate_of_every_kind_leaves_the_integrators_unloaded(run_cli):
+def test_validate_of_every_kind_leaves_the_integrators_and_readers_unloaded(run_cli):
     """The thesis studies name every kind, so each kind's schema and validators run here."""
     from runner.kinds import load_kinds
 
     stdout, modules = run_cli("validate", "studies/thesis")
     validated = set(re.findall(r"^ok: \S+ \((\w+),", stdout, flags=re.M))
     assert validated == set(load_kinds())
-    assert heavy_in(modules) == []
+    assert "ch5_1_damping_identification.yaml (damping_identification" in stdout  # its measured record was read
+    assert heavy_in(modules, HEAVY + READERS) == []
 
 
 @pytest.mark.parametrize("args", [["--help"], ["run", "--help"]])
