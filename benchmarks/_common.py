@@ -59,3 +59,25 @@ def timed(fn: Callable[[], object]) -> tuple[float, object]:
     start = time.perf_counter()
     value = fn()
     return time.perf_counter() - start, value
+
+
+def ratio(name: str, value: float, target: str = "-") -> None:
+    """Print the line ``RATIO <name> <value> <target>`` that benchmarks/run_all.py gathers into its summary.
+
+    ``name`` has no spaces and ends in ``:min`` (ratio of the best times, or the least of per-round ratios) or
+    ``:median``; ``target`` is ``<=X``, ``>=X`` or ``-`` (none set). A benchmark prints its own table as well:
+    this line is what run_all compares with the target.
+    """
+    if " " in name or ":" not in name:
+        raise ValueError(f"a ratio's name is 'bench.what:stat' without spaces, got {name!r}")
+    print(f"RATIO {name} {value:.4g} {target}", flush=True)
+
+
+def ratios(name: str, low: float, median: float, target: str = "-") -> None:
+    """``ratio`` of the min and of the median of a pair of interleaved timings (or of per-round ratios)."""
+    ratio(f"{name}:min", low, target)
+    ratio(f"{name}:median", median, target)
+
+
+def load() -> str:
+    return "load average " + " ".join(f"{x:.2f}" for x in os.getloadavg())

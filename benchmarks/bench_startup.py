@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-from _common import machine
+from _common import machine, ratios
 
 REPEATS = 10
 
@@ -37,6 +37,7 @@ def main() -> None:
     print(f"python -c pass: best {min(bare):.3f} s, median {statistics.median(bare):.3f} s")
     print(f"cjoint --help:  best {min(helped):.3f} s, median {statistics.median(helped):.3f} s "
           f"(target < 0.5 s; {REPEATS} runs of {' '.join(cjoint)} --help)")
+    ratios("startup.help_vs_python_pass", min(helped) / min(bare), statistics.median(helped) / statistics.median(bare))
 
 
 if __name__ == "__main__":
