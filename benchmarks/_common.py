@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import platform
+import re
 import sys
 import time
 from importlib import metadata
@@ -77,6 +78,11 @@ def ratios(name: str, low: float, median: float, target: str = "-") -> None:
     """``ratio`` of the min and of the median of a pair of interleaved timings (or of per-round ratios)."""
     ratio(f"{name}:min", low, target)
     ratio(f"{name}:median", median, target)
+
+
+def slug(text: str) -> str:
+    """A ratio name made of a method's label: 'shoot_orbit, 1 lane(s)' -> 'shoot_orbit_1_lane_s'."""
+    return re.sub(r"[^A-Za-z0-9.]+", "_", text).strip("_").lower()
 
 
 def load() -> str:

@@ -25,7 +25,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import machine
+from _common import machine, ratio
 
 STUDY = """\
 name: bench_cluster
@@ -117,6 +117,8 @@ def main() -> None:
           f"shared {min(walls['shared']):.2f} s, return {min(walls['return']):.2f} s, "
           f"{min(walls['return']) / min(walls['shared']):.2f} (target <= 1.3); medians shared "
           f"{statistics.median(walls['shared']):.2f} s, return {statistics.median(walls['return']):.2f} s")
+    ratio("cluster.return_vs_shared:min", min(walls["return"]) / min(walls["shared"]), "<=1.3")  # best times
+    ratio("cluster.return_vs_shared:median", statistics.median(paired), "<=1.3")  # of the paired rounds
     cpu_paired = [ret / sh for ret, sh in zip(cpus["return"], cpus["shared"])]
     print(f"CPU seconds of client + workers, return / shared: median of the rounds {statistics.median(cpu_paired):.2f} "
           f"(min {min(cpu_paired):.2f}, max {max(cpu_paired):.2f}); per case shared "

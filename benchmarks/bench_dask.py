@@ -23,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import machine, timed
+from _common import machine, ratio, timed
 
 STUDY = """\
 name: bench_dask
@@ -113,6 +113,8 @@ def main() -> None:
         print(f"dask LocalCluster, {len(tasks)} cases, {args.rounds} rounds: speed-up of 2 workers over 1, "
               f"median of the rounds {statistics.median(paired):.2f} x (range {min(paired):.2f}-{max(paired):.2f}); "
               f"best times {best[1]:.2f} s and {best[2]:.2f} s, {best[1] / best[2]:.2f} x (target >= 1.8 x)")
+        ratio("dask.speedup_2_vs_1_workers:min", best[1] / best[2], ">=1.8")  # of the best times
+        ratio("dask.speedup_2_vs_1_workers:median", statistics.median(paired), ">=1.8")  # of the paired rounds
         print("worker CPU time per case: " + ", ".join(
             f"{w} worker(s) {1e3 * min(v):.2f} ms" for w, v in cpu_per_case.items())
               + " (equal figures: the work divides over workers; a speed-up short of the worker count then "

@@ -31,7 +31,7 @@ sys.path.insert(0, str(ROOT))
 from fmu_src.fmu.interface import defaults  # noqa: E402
 from runner.backends.fmu import OUTPUT_NAMES, load_fmu  # noqa: E402
 from fmu_src.build import build_c_fmu, build_fmus, find_c_compiler  # noqa: E402
-from _common import machine  # noqa: E402
+from _common import machine, ratio, ratios  # noqa: E402
 
 H = 1e-3  # communication step [s]
 INTERNAL_PERIODS, INTERNAL_ROUNDS = 2000, 9
@@ -97,13 +97,14 @@ def internal_rate(c_fmu: Path) -> None:
                 ts.append(time.perf_counter() - start)
     finally:
         inst.free()
-    ratios = np.array(tf) / np.array(tl)
+    per_round = np.array(tf) / np.array(tl)
     print(f"\nC FMU internal RK4: one fmi2DoStep of {steps:.0e} steps (bench_sweep's joint, w = {w}), "
           f"{INTERNAL_ROUNDS} interleaved rounds")
     print(f"  C FMU {min(tf) / steps * 1e9:.1f} ns/step (median {np.median(tf) / steps * 1e9:.1f}), hand numba loop "
           f"{min(tl) / steps * 1e9:.1f} ns/step (median {np.median(tl) / steps * 1e9:.1f}); C / loop: "
-          f"min {ratios.min():.2f} x, median {np.median(ratios):.2f} x; final angles differ by "
+          f"min {per_round.min():.2f} x, median {np.median(per_round):.2f} x; final angles differ by "
           f"{abs(end['fmu'] - end['loop']):.1e} rad")
+    ratios("fmu.c_internal_step_vs_loop", float(per_round.min()), float(np.median(per_round)), "<=1.5")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -148,6 +149,8 @@ def _report(times: dict[str, float], n_rk4: int) -> None:
     else:
         line += "; the C physics is within the noise of FMPy's call overhead"
     print(line)
+    ratio(f"fmu.c_step_{n_rk4}_internal_vs_empty_step:min", c / base, "<=1.3" if n_rk4 == 10 else "-")
+    ratio(f"fmu.pythonfmu_vs_c_step_{n_rk4}_internal:min", py / c)
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ import time
 
 import numpy as np
 
-from _common import machine
+from _common import machine, ratios
 
 from fmu_src.model import Gravity, Harmonic, PendulumJoint, PolynomialTorque
 from runner.analysis.forced.fmu_periods import FmuEngine
@@ -44,12 +44,13 @@ def main(rounds: int = 5) -> None:
             start = time.perf_counter()
             fn()
             times[name].append(time.perf_counter() - start)
-    ratios = [f / n for f, n in zip(times["fmu"], times["native"])]
+    per_round = [f / n for f, n in zip(times["fmu"], times["native"])]
     steps = 2 * OMEGAS.size * (SETTINGS["settle_periods"] + SETTINGS["measure_periods"]) * SETTINGS["steps_per_period"]
     print(f"100-point sweep up and down, {steps:,} RK4 steps in all, {rounds} interleaved rounds")
     for name, t in times.items():
         print(f"  {name:6s}: min {min(t) * 1e3:8.1f} ms, median {statistics.median(t) * 1e3:8.1f} ms")
-    print(f"  ratio fmu / native (per round): min {min(ratios):.1f}, median {statistics.median(ratios):.1f}")
+    print(f"  ratio fmu / native (per round): min {min(per_round):.1f}, median {statistics.median(per_round):.1f}")
+    ratios("fmu_sweep.fmu_vs_native", min(per_round), statistics.median(per_round))
     nat, fmu = results["native"], results["fmu"]
     diff = max(np.max(np.abs(fmu.up.amplitude / nat.up.amplitude - 1)),
                np.max(np.abs(fmu.down.amplitude / nat.down.amplitude - 1)))

@@ -21,7 +21,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import ROOT, machine
+from _common import ROOT, machine, ratio
 
 
 def run_job(source: Path, out: Path) -> float:
@@ -57,6 +57,7 @@ def main(argv: list[str]) -> int:
     for stat in (min, statistics.median):
         o, n = stat(times["old"]), stat(times["new"])
         print(f"{stat.__name__}: old ({args.rev}) {o:.1f} s, new {n:.1f} s, new/old {n / o:.2f}")
+        ratio(f"main_job.vs_{args.rev}:{stat.__name__}", n / o, "<=0.2")
     return 0
 
 

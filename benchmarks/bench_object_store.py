@@ -32,7 +32,7 @@ import time
 import uuid
 from pathlib import Path
 
-from _common import machine
+from _common import machine, ratio
 
 STUDY = """\
 name: bench_object_store
@@ -123,15 +123,17 @@ def main() -> None:
         server.terminate()
         server.wait()
 
-    def ratio(a: str, b: str) -> str:
-        paired = [x / y for x, y in zip(times[a], times[b])]
-        return (f"{a} / {b}: median of the rounds {statistics.median(paired):.2f} (min {min(paired):.2f}, "
-                f"max {max(paired):.2f}); best {min(times[a]):.2f} s against {min(times[b]):.2f} s")
+    def paired(a: str, b: str, tag: str) -> str:
+        per_round = [x / y for x, y in zip(times[a], times[b])]
+        ratio(f"object_store.{tag}:min", min(times[a]) / min(times[b]))  # of the best times
+        ratio(f"object_store.{tag}:median", statistics.median(per_round))  # of the paired rounds
+        return (f"{a} / {b}: median of the rounds {statistics.median(per_round):.2f} (min {min(per_round):.2f}, "
+                f"max {max(per_round):.2f}); best {min(times[a]):.2f} s against {min(times[b]):.2f} s")
 
     print(f"{args.cases} cases, {args.rounds} rounds, moto server on 127.0.0.1:")
-    print("  run:    " + ratio("s3", "local"))
-    print("  resume: " + ratio("resume batched", "resume one by one"))
-    print("  units:  " + ratio("units batched", "units one by one"))
+    print("  run:    " + paired("s3", "local", "run_s3_vs_local"))
+    print("  resume: " + paired("resume batched", "resume one by one", "resume_batched_vs_one_by_one"))
+    print("  units:  " + paired("units batched", "units one by one", "units_batched_vs_one_by_one"))
     print(f"load average at the end {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 

@@ -27,7 +27,7 @@ import time
 
 import numpy as np
 
-from _common import machine
+from _common import machine, ratios
 
 import numba
 
@@ -190,6 +190,11 @@ def main() -> None:
     for name, ts in times.items():
         print(f"  {name:44s} {min(ts):8.2f}s {statistics.median(ts):8.2f}s   {min(ts) / lo:9.2f} "
               f"{statistics.median(ts) / med:12.2f}")
+    for name in methods:
+        if name != limit:
+            tag = "kind_1_thread" if name.endswith("1 thread") else f"kind_{threads}_threads"
+            ratios(f"regime_map.{N}x{N}_{tag}_vs_loop", min(times[name]) / lo, statistics.median(times[name]) / med,
+                   "<=3" if N == 100 else "-")
     table = results["kind1"].trajectory.columns
     kind_period = np.nan_to_num(np.asarray(table["period"], dtype=float)).astype(int)
     same = kind_period == period

@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from _common import ROOT, machine
+from _common import ROOT, load, machine, ratios, slug
 
 from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
 from fmu_src.model import compiled_tangent as ct
@@ -64,10 +64,6 @@ def problems() -> dict[str, dict[bool, object]]:
         k: (lambda k=k: largest_lyapunov(periodic, y0, transient_periods=0, periods=100, steps_per_period=128,
                                          kernels=k)) for k in (True, False)}
     return out
-
-
-def load() -> str:
-    return "load average " + " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
 COLD = """
@@ -115,6 +111,10 @@ def main(argv: list[str]) -> None:
         print(f"  {name:44s} {min(kc) * 1e3:7.2f}/{statistics.median(kc) * 1e3:7.2f} ms "
               f"{min(kn) * 1e3:7.1f}/{statistics.median(kn) * 1e3:7.1f} ms   {min(kn) / min(kc):9.0f} "
               f"{statistics.median(kn) / statistics.median(kc):9.0f}")
+    for name in calls:  # the speed-up of the kernels: numpy / kernels
+        kc, kn = times[name, True], times[name, False]
+        ratios(f"shooting.{slug(name)}_numpy_vs_kernels", min(kn) / min(kc),
+               statistics.median(kn) / statistics.median(kc))
     print(f"  {load()}")
     if "--no-cold" not in argv:
         cold_compile()

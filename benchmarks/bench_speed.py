@@ -25,7 +25,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import ROOT, machine
+from _common import ROOT, machine, ratios, slug
 
 REFERENCE = [sys.executable, "-c", "import pandas, pyarrow.parquet"]
 CJOINT = [sys.executable, "-m", "runner.cli"]
@@ -61,6 +61,9 @@ def report(times: dict[str, list[float]], reference: str) -> None:
     for name, ts in times.items():
         print(f"{name:34s} {min(ts):8.2f} {statistics.median(ts):9.2f} {min(ts) / ref_min:10.2f} "
               f"{statistics.median(ts) / ref_med:13.2f}")
+    for name, ts in times.items():
+        if name != reference:
+            ratios(f"speed.{slug(name)}_vs_import_pandas_pyarrow", min(ts) / ref_min, statistics.median(ts) / ref_med)
 
 
 def fill_main(folder: Path) -> None:
@@ -126,6 +129,7 @@ def bench_hbm(rounds: int) -> None:
     for name, ts in times.items():
         print(f"  {name:32s} min {min(ts):7.2f} s, median {statistics.median(ts):7.2f} s")
     print(f"  DOP853 / RK4: min {min(dt) / min(rt):.0f}x, median {statistics.median(dt) / statistics.median(rt):.0f}x")
+    ratios("speed.hbm_vs_time_dop853_vs_compiled_rk4", min(dt) / min(rt), statistics.median(dt) / statistics.median(rt))
     d, r = results[dn], results[rn]
     print(f"  amplitude_time: DOP853 {d['amplitude_time']:.12f}, RK4 {r['amplitude_time']:.12f} rad "
           f"(|diff| {abs(d['amplitude_time'] - r['amplitude_time']):.1e}; RK4 integration_error "

@@ -29,7 +29,7 @@ import sys
 
 import numpy as np
 
-from _common import best_of, machine, timed
+from _common import best_of, machine, ratio, ratios, timed
 
 from fmu_src.model import Harmonic, PendulumJoint, PolynomialTorque
 from fmu_src.model import compiled
@@ -155,12 +155,13 @@ def kernel_alone() -> None:
         for fn, ts in ((kernel, tk), (loop, tl)):
             t, _ = timed(fn)
             ts.append(t)
-    ratios = np.array(tk) / np.array(tl)
+    per_round = np.array(tk) / np.array(tl)
     steps = KERNEL_PERIODS * SPP
     print(f"\nthe kernel alone: 1 case, {steps:.0e} RK4 steps per call, {KERNEL_ROUNDS} interleaved rounds")
     print(f"  kernel {min(tk) / steps * 1e9:.1f} ns/step (median {np.median(tk) / steps * 1e9:.1f}), hand loop "
           f"{min(tl) / steps * 1e9:.1f} ns/step (median {np.median(tl) / steps * 1e9:.1f}); kernel / loop: "
-          f"min {ratios.min():.2f} x, median {np.median(ratios):.2f} x")
+          f"min {per_round.min():.2f} x, median {np.median(per_round):.2f} x")
+    ratios("sweep.kernel_vs_loop_per_step", float(per_round.min()), float(np.median(per_round)), "<=1.5")
 
 
 def dop853(w: float, y0: np.ndarray, rtol: float, atol: float) -> np.ndarray:
@@ -208,6 +209,12 @@ def main() -> None:
         return max(float(np.max(np.abs(r[:, 0] - f[:, 0])) / np.max(np.abs(f[:, 0]))) for r, f in zip(runs, ref))
 
     report("sweep, state carried (up and down = a batch of 2)", times, "compiled loop (limit)")
+    ratio("sweep.carried_batched_1_thread_vs_loop:min", times["batched compiled, 1 thread"]
+          / times["compiled loop (limit)"], "<=2")
+    ratio("sweep.carried_numpy_vs_loop:min", times["batched numpy (extrapolated)"] / times["compiled loop (limit)"])
+    matched = f"solve_ivp DOP853 rtol {MATCHED_RTOL[0]:g} per case (extrapolated)"
+    ratio(f"sweep.dop853_rtol{MATCHED_RTOL[0]:g}_per_case_vs_batched_1_thread:min",
+          times[matched] / times["batched compiled, 1 thread"], ">=100")
     print(f"  accuracy vs DOP853 rtol 1e-11 on {len(cases)} subset cases (max |d theta| / amplitude, all samples): "
           f"RK4 compiled {err(rk4):.1e}, RK4 numpy {err(numpy_lanes):.1e}, DOP853 rtol 1e-9 {err(ivp):.1e}, "
           + ", ".join(f"DOP853 rtol {r:g} {err(m):.1e}" for r, m in matched.items()))
@@ -226,6 +233,8 @@ def main() -> None:
     times[f"batched numpy (extrapolated from {lane_periods} periods)"] = t_np * PERIODS / lane_periods
     times["solve_ivp DOP853 rtol 1e-9 per case (as above: same cases, same count)"] = t_ivp * 2 * n / len(cases)
     report("400 independent lanes (200 frequencies x 2 starts)", times, "compiled loop (limit)")
+    ratio("sweep.lanes_batched_1_thread_vs_loop:min", times["batched compiled, 1 thread"]
+          / times["compiled loop (limit)"], "<=2")
     kernel_alone()
     print(machine())
 
