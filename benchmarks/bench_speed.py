@@ -12,6 +12,7 @@ settings it had before (rtol 1e-10), in alternating rounds.
     python benchmarks/bench_speed.py --main DIR           # DIR: a folder `cjoint run studies/thesis` filled
                                                           # (or CJOINT_BENCH_MAIN=DIR, as run_all.py passes none)
     python benchmarks/bench_speed.py --rounds 5 --skip-main
+    python benchmarks/bench_speed.py --skip-main --before REV  # also schema, validate, a cached one-case run at REV
 """
 
 from __future__ import annotations
@@ -33,25 +34,27 @@ ONE_CASE = ROOT / "studies" / "thesis" / "fig2_5_torque_fit_N3_F20.yaml"
 HBM_STUDY = ROOT / "studies" / "thesis" / "ch5_3_beyond_tau1_hardening.yaml"
 
 
-def _env() -> dict[str, str]:
-    return {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
+def _env(source: Path = ROOT) -> dict[str, str]:
+    return {**os.environ, "PYTHONPATH": os.pathsep.join([str(source), os.environ.get("PYTHONPATH", "")])}
 
 
-def wall(cmd: list[str], prepare=None) -> float:
-    """Seconds one fresh process of ``cmd`` takes (``prepare()`` first, untimed)."""
+def wall(cmd: list[str], prepare=None, source: Path = ROOT) -> float:
+    """Seconds one fresh process of ``cmd`` takes in the checkout ``source`` (``prepare()`` first, untimed)."""
     if prepare is not None:
         prepare()
     start = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT, env=_env())
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=source,
+                   env=_env(source))
     return time.perf_counter() - start
 
 
-def interleaved(rounds: int, commands: dict[str, tuple[list[str], object]]) -> dict[str, list[float]]:
-    """Each command once per round, in turn (A B C A B C ...), so that load drifts hit them alike."""
+def interleaved(rounds: int, commands: dict[str, tuple]) -> dict[str, list[float]]:
+    """Each command once per round, in turn (A B C A B C ...), so that load drifts hit them alike.
+    A command is (argv, prepare or None[, the checkout it runs in])."""
     times: dict[str, list[float]] = {name: [] for name in commands}
     for _ in range(rounds):
-        for name, (cmd, prepare) in commands.items():
-            times[name].append(wall(cmd, prepare))
+        for name, command in commands.items():
+            times[name].append(wall(*command))
     return times
 
 
@@ -75,12 +78,17 @@ def fill_main(folder: Path) -> None:
         print(f"main job, {label}: {time.perf_counter() - start:.0f} s", flush=True)
 
 
-def bench_commands(rounds: int, main: Path | None) -> None:
+def bench_commands(rounds: int, main: Path | None, before: str | None = None) -> None:
     tmp = Path(tempfile.mkdtemp(prefix="cjoint-bench-"))
     one_case_out = tmp / "one-case"
     cached_one = tmp / "one-case-cached"
     subprocess.run(CJOINT + ["run", str(ONE_CASE), "--out", str(cached_one), "-q"], check=True,
                    stdout=subprocess.DEVNULL, cwd=ROOT, env=_env())
+    old = tmp / "before"
+    if before:  # the earlier commit in a detached worktree, its one-case folder filled by itself
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "-q", "--detach", str(old), before], check=True)
+        subprocess.run(CJOINT + ["run", str(ONE_CASE), "--out", str(tmp / "one-case-cached-before"), "-q"],
+                       check=True, stdout=subprocess.DEVNULL, cwd=old, env=_env(old))
 
     def fresh_folder() -> None:
         subprocess.run(["rm", "-rf", str(one_case_out)], check=True)
@@ -97,7 +105,27 @@ def bench_commands(rounds: int, main: Path | None) -> None:
     if main is not None:
         commands["cjoint run studies/thesis (cached)"] = (CJOINT + ["run", "studies/thesis", "--out", str(main), "-q"],
                                                           None)
-    report(interleaved(rounds, commands), "import pandas, pyarrow.parquet")
+    compared = {"cjoint schema": CJOINT + ["schema"], "cjoint validate studies/thesis": CJOINT + ["validate",
+                                                                                                 "studies/thesis"],
+                "cjoint run one-case study (cached)": CJOINT + ["run", str(ONE_CASE), "--out",
+                                                                str(tmp / "one-case-cached-before"), "-q"]}
+    if before:
+        for name, argv in compared.items():
+            commands[f"{name} at {before}"] = (argv, None, old)
+    try:
+        times = interleaved(rounds, commands)
+    finally:
+        if before:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], check=False)
+    report(times, "import pandas, pyarrow.parquet")
+    if before:
+        print(f"this tree against {before} (the same command in the same rounds):")
+        for name in compared:
+            now, then = times[name], times[f"{name} at {before}"]
+            print(f"  {name:34s} min {min(then):6.2f} -> {min(now):6.2f} s, median {statistics.median(then):6.2f} -> "
+                  f"{statistics.median(now):6.2f} s")
+            ratios(f"speed.{slug(name)}_vs_{before}", min(now) / min(then),
+                   statistics.median(now) / statistics.median(then))
 
 
 def bench_hbm(rounds: int) -> None:
@@ -143,13 +171,16 @@ def main() -> None:
                              "filled in the temporary folder first)")
     parser.add_argument("--skip-main", action="store_true", help="leave out the cached main-job re-run")
     parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--before", metavar="REV", default=None,
+                        help="also time schema, validate and a cached one-case run at the commit REV (a temporary "
+                             "git worktree), in the same rounds")
     args = parser.parse_args()
     print(machine())
     main_dir = None
     if not args.skip_main:
         main_dir = Path(args.main) if args.main else Path(tempfile.gettempdir()) / "cjoint-bench-main"
         fill_main(main_dir)  # cheap when main_dir is filled already: two cached runs, the second stamps nothing
-    bench_commands(args.rounds, main_dir)
+    bench_commands(args.rounds, main_dir, args.before)
     bench_hbm(max(2, args.rounds - 1))
     print(machine())  # the load after the run too
 
