@@ -5,8 +5,9 @@
 Each round runs both checkouts into fresh result folders, alternating (old, new, old, new ...), so
 both see the same machine; the earlier commit is checked out with `git worktree add --detach` into a
 temporary folder and removed afterwards. Both run with this interpreter and their own source first on
-PYTHONPATH, so the installed packages are the same. The first round pays numba's compilation on both
-sides (each checkout caches its kernels beside its own sources); later rounds are warm. Prints each
+PYTHONPATH, so the installed packages are the same. Each side gets its own empty numba cache
+(NUMBA_CACHE_DIR in the temporary folder), so the first round pays numba's compilation on both sides
+alike, whatever caches this tree holds already, and later rounds are warm on both. Prints each
 round's wall time, the load average around it, min and median per side and their ratios (new / old).
 """
 
@@ -24,9 +25,9 @@ from pathlib import Path
 from _common import ROOT, machine, ratio
 
 
-def run_job(source: Path, out: Path) -> float:
+def run_job(source: Path, out: Path, numba_cache: Path) -> float:
     """Wall time of one main job of the checkout ``source`` into the fresh folder ``out``."""
-    env = {**os.environ, "PYTHONPATH": str(source)}
+    env = {**os.environ, "PYTHONPATH": str(source), "NUMBA_CACHE_DIR": str(numba_cache)}
     start = time.perf_counter()
     subprocess.run([sys.executable, "-m", "runner.cli", "run", "studies/thesis", "--out", str(out), "-q"],
                    cwd=source, env=env, check=True, stdout=subprocess.DEVNULL)
@@ -48,7 +49,7 @@ def main(argv: list[str]) -> int:
             for k in range(args.rounds):
                 for side, source in (("old", old), ("new", ROOT)):
                     load = os.getloadavg()[0]
-                    wall = run_job(source, Path(tmp) / f"out-{side}-{k}")
+                    wall = run_job(source, Path(tmp) / f"out-{side}-{k}", Path(tmp) / f"numba-{side}")
                     times[side].append(wall)
                     print(f"round {k + 1} {side}: {wall:.1f} s (load {load:.2f} .. {os.getloadavg()[0]:.2f})",
                           flush=True)

@@ -60,9 +60,10 @@ def interleaved(rounds: int, commands: dict[str, tuple]) -> dict[str, list[float
 
 def report(times: dict[str, list[float]], reference: str) -> None:
     ref_min, ref_med = min(times[reference]), statistics.median(times[reference])
-    print(f"{'':34s} {'min s':>8s} {'median s':>9s} {'min / ref':>10s} {'median / ref':>13s}")
+    width = max(len(name) for name in times)
+    print(f"{'':{width}s} {'min s':>8s} {'median s':>9s} {'min / ref':>10s} {'median / ref':>13s}")
     for name, ts in times.items():
-        print(f"{name:34s} {min(ts):8.2f} {statistics.median(ts):9.2f} {min(ts) / ref_min:10.2f} "
+        print(f"{name:{width}s} {min(ts):8.2f} {statistics.median(ts):9.2f} {min(ts) / ref_min:10.2f} "
               f"{statistics.median(ts) / ref_med:13.2f}")
     for name, ts in times.items():
         if name != reference:

@@ -1,6 +1,6 @@
 """Run every benchmark of this folder, each in its own process, and sum up every ratio against its target.
 
-    python benchmarks/run_all.py                  # all of ORDER, with the settings of SETTINGS (~40-50 min, see below)
+    python benchmarks/run_all.py                  # all of ORDER, with the settings of SETTINGS (see "How long")
     python benchmarks/run_all.py --full           # each benchmark's own defaults (hours: main_job alone ~10 min a round)
     python benchmarks/run_all.py sweep tangent    # a selection, in the order given
     CJOINT_BENCH_BASE=REV python benchmarks/run_all.py main_job   # the main job against REV (default 3498a93)
@@ -14,10 +14,8 @@ the load average. A benchmark whose file is absent is skipped; one that fails is
 Benchmarks are not tests: they measure ratios of times taken in one run (see BENCHMARKS.md for recorded
 figures) and assert nothing about speed.
 
-How long: on the 2-core machine of BENCHMARKS.md at load ~2-5 a default run took about 45 minutes: main_job
-(one round of the release and of this tree, ~5 min), regime_map 100 x 100 (~10 min), sweep (~4 min), speed
-(~3 min with CJOINT_BENCH_MAIN; without it, a first main job fills /tmp/cjoint-bench-main, ~2 min more), the
-rest 1-3 min each.
+How long: see BENCHMARKS.md, "run_all and the benchmarks of issue 14" (the main job, two rounds of the release
+and of this tree with numba compiling on both sides in the first, is the longest part).
 """
 
 from __future__ import annotations
@@ -46,7 +44,7 @@ SETTINGS: dict[str, list[str]] = {
     "cluster": ["--cases", "1000", "--rounds", "3"],
     "object_store": ["--cases", "200", "--rounds", "2"],
     "fmu_sweep": ["3"],
-    "main_job": [BASE, "--rounds", "1"],  # ~5 min a round (both sides); min = median with one round
+    "main_job": [BASE, "--rounds", "2"],  # ~5 min a round (both sides): round 1 compiles numba's kernels, 2 is warm
 }
 FULL: dict[str, list[str]] = {"main_job": [BASE]}  # --full: the benchmarks' defaults, the main job against BASE
 RATIO_LINE = re.compile(r"^RATIO (\S+):(min|median) (\S+) (\S+)$")
