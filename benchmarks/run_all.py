@@ -1,7 +1,7 @@
 """Run every benchmark of this folder, each in its own process, and sum up every ratio against its target.
 
     python benchmarks/run_all.py                  # all of ORDER, with the settings of SETTINGS (see "How long")
-    python benchmarks/run_all.py --full           # each benchmark's own defaults (hours: main_job alone ~10 min a round)
+    python benchmarks/run_all.py --full           # each benchmark's own defaults (more cases and rounds: longer)
     python benchmarks/run_all.py sweep tangent    # a selection, in the order given
     CJOINT_BENCH_BASE=REV python benchmarks/run_all.py main_job   # the main job against REV (default 3498a93)
     CJOINT_BENCH_MAIN=DIR python benchmarks/run_all.py speed      # speed: re-run a filled main-job folder DIR
