@@ -1,7 +1,7 @@
 """Validation reads a plain measured record without pandas, and says what the pandas reader says (issue #14).
 
 `cjoint validate` checks a damping_identification study's record (``runner.study.work.check_angle_record``).
-A plain CSV or Parquet record is read there by the csv-free fast path of ``work.read_record``; everything else
+A plain CSV or Parquet record is read there without pandas (``work.read_record``); everything else
 by ``identification.read_angle_record`` (pandas), as the kind reads it when it runs. Each record below is
 checked both ways — the fast path on, and off (every record through pandas) — and must give the same rows,
 the same arrays bit for bit, or the same error message.
