@@ -212,9 +212,9 @@ def main() -> None:
     ratio("sweep.carried_batched_1_thread_vs_loop:min", times["batched compiled, 1 thread"]
           / times["compiled loop (limit)"], "<=2")
     ratio("sweep.carried_numpy_vs_loop:min", times["batched numpy (extrapolated)"] / times["compiled loop (limit)"])
-    matched = f"solve_ivp DOP853 rtol {MATCHED_RTOL[0]:g} per case (extrapolated)"
+    at_rk4_accuracy = f"solve_ivp DOP853 rtol {MATCHED_RTOL[0]:g} per case (extrapolated)"
     ratio(f"sweep.dop853_rtol{MATCHED_RTOL[0]:g}_per_case_vs_batched_1_thread:min",
-          times[matched] / times["batched compiled, 1 thread"], ">=100")
+          times[at_rk4_accuracy] / times["batched compiled, 1 thread"], ">=100")
     print(f"  accuracy vs DOP853 rtol 1e-11 on {len(cases)} subset cases (max |d theta| / amplitude, all samples): "
           f"RK4 compiled {err(rk4):.1e}, RK4 numpy {err(numpy_lanes):.1e}, DOP853 rtol 1e-9 {err(ivp):.1e}, "
           + ", ".join(f"DOP853 rtol {r:g} {err(m):.1e}" for r, m in matched.items()))
