@@ -139,13 +139,25 @@ def pyplot():
     return plt
 
 
-def save_figure(fig, path: Path) -> Path:
+SAVE_DPI = 110  # the resolution of every figure of a study
+
+
+def save_figure(fig, path: Path, dpi: float = SAVE_DPI) -> Path:
     """Write a figure at the resolution every report uses and free it (figures pile up in sweeps).
 
-    Atomic (a temporary name, then a rename): a stopped run or a full disk leaves no half-drawn PNG."""
+    The figure is laid out once at that resolution, its long lines are then cut to what its pixels show
+    (``reduce.reduce_lines``: the same line at this resolution, a fraction of the drawing), and it is drawn
+    once. Atomic (a temporary name, then a rename): a stopped run or a full disk leaves no half-drawn PNG."""
     from ..files import save_figure_atomically
+    from .reduce import reduce_lines
 
-    save_figure_atomically(fig, path, dpi=110)
+    fig.set_dpi(dpi)
+    engine = fig.get_layout_engine()
+    if engine is not None:
+        engine.execute(fig)  # where the axes go; it does not depend on the lines, which stay inside them
+        fig.set_layout_engine("none")  # laid out: the drawing must not move the axes again
+    reduce_lines(fig)
+    save_figure_atomically(fig, path, dpi=dpi)
     pyplot().close(fig)
     return path
 

@@ -12,8 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..reference.claim_results import ClaimResult
-from ..files import save_figure_atomically
-from ..plotting.common import MAX_PLOTTED_CASES, axis_label, pyplot
+from ..plotting.common import MAX_PLOTTED_CASES, axis_label, pyplot, save_figure
 
 
 def series_overlay(result: ClaimResult, path: Path) -> Path | None:
@@ -48,9 +47,7 @@ def series_overlay(result: ClaimResult, path: Path) -> Path | None:
     for a in (ax, ax_d):
         a.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
-    save_figure_atomically(fig, path, dpi=100)
-    pyplot().close(fig)
-    return path
+    return save_figure(fig, path, dpi=100)
 
 
 def scalar_overview(results: list[ClaimResult], path: Path) -> Path | None:
@@ -80,6 +77,4 @@ def scalar_overview(results: list[ClaimResult], path: Path) -> Path | None:
     ax.set_xlabel("computed / claimed - 1 [1]   (grey: the claim's tolerance)")
     ax.set_title("scalar claims: computed value against the source's", fontsize=10)
     ax.grid(True, axis="x", alpha=0.3)
-    save_figure_atomically(fig, path, dpi=100)
-    pyplot().close(fig)
-    return path
+    return save_figure(fig, path, dpi=100)
