@@ -74,17 +74,17 @@ def forced(forced_run) -> StudyStore:
 
 @pytest.fixture
 def titles(monkeypatch) -> list[str]:
-    """The titles of the figures saved (every figure is saved through ``Figure.savefig``)."""
-    from matplotlib.figure import Figure
+    """The titles of the figures saved (every figure is saved through ``files.save_figure_atomically``)."""
+    from runner import files
 
     seen: list[str] = []
-    original = Figure.savefig
+    original = files.save_figure_atomically
 
     def capture(fig, *args, **kwargs):
         seen.append(fig._suptitle.get_text() if fig._suptitle else fig.axes[0].get_title())
         return original(fig, *args, **kwargs)
 
-    monkeypatch.setattr(Figure, "savefig", capture)
+    monkeypatch.setattr(files, "save_figure_atomically", capture)
     return seen
 
 
@@ -113,17 +113,17 @@ def test_a_200_case_sweep_reads_a_sample_of_case_files(many, reads):
 
 def test_the_sample_spans_the_sweep_and_the_figure_says_so(many, monkeypatch):
     """The drawn figure's legend has the first and the last start (0.01 and 1 rad) and its title the sample."""
-    from matplotlib.figure import Figure
+    from runner import files
 
     seen = {}
-    original = Figure.savefig
+    original = files.save_figure_atomically
 
     def capture(fig, *args, **kwargs):
         seen["title"] = fig._suptitle.get_text()
         seen["labels"] = fig.axes[0].get_legend_handles_labels()[1]
         return original(fig, *args, **kwargs)
 
-    monkeypatch.setattr(Figure, "savefig", capture)
+    monkeypatch.setattr(files, "save_figure_atomically", capture)
     stored = StoredStudy.open(many)
     plot_study("free_vibration", stored)
     assert f"{common.MAX_PLOTTED_CASES} of 200 cases" in seen["title"]
@@ -177,3 +177,35 @@ def test_figures_from_the_manifest_read_no_case_file(many, reads):
     assert paths == [] and reads == []
     assert len(handed) == common.MAX_CASE_FIGURES and all(frame is None for _, frame in handed)
     assert handed[0][0] == 0 and handed[-1][0] == 199
+
+
+def test_a_capped_sample_draws_the_largest_and_smallest_amplitude(forced, monkeypatch):
+    """8 forced-response cases, 4 figures: the cases of the largest and smallest amplitude (and of the largest
+    and smallest exponent, the family's summary scalars) are drawn, whatever the even spread picks."""
+    monkeypatch.setattr(common, "MAX_CASE_FIGURES", 4)
+    stored = StoredStudy.open(forced)
+    rows = stored.ok_rows()
+    amplitude = [r["amplitude"] for r in rows]
+    wanted = {int(rows[amplitude.index(max(amplitude))]["case"]), int(rows[amplitude.index(min(amplitude))]["case"])}
+    sample = common.sample_cases(stored, 3, extremes=("amplitude",))
+    drawn = {int(r["case"]) for r in sample.rows}
+    assert wanted <= drawn and sample.extremes == ("amplitude",) and "largest and smallest amplitude" in sample.note()
+    paths = plot_study("forced_response", stored)
+    figures = {int(p.name[-8:-4]) for p in paths if p.name[-8:-4].isdigit()}
+    exponent = [r["lyapunov_exponent"] for r in rows]
+    wanted |= {int(rows[exponent.index(max(exponent))]["case"]), int(rows[exponent.index(min(exponent))]["case"])}
+    assert wanted <= figures
+
+
+def test_a_sample_within_the_limit_is_every_case_without_a_note(forced):
+    sample = common.sample_cases(StoredStudy.open(forced), 12)
+    assert len(sample.rows) == sample.total == 8 and sample.note() == "" and sample.extremes == ()
+
+
+def test_spread_keeps_its_limit_when_more_positions_must_be_drawn():
+    assert common.spread(100, 3, include=[50, 7, 50, 90, 20]) == [7, 50, 90]
+
+
+def test_extreme_positions_skip_columns_without_a_number():
+    rows = [{"a": 1.0, "b": None}, {"a": float("nan"), "b": "x"}, {"a": -2.0, "b": None}, {"a": 5.0, "b": None}]
+    assert common.extreme_positions(rows, ["a", "b", "a"]) == ([3, 2], ("a",))

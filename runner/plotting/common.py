@@ -13,14 +13,19 @@ MAX_PLOTTED_CASES = 12  # overlaid cases per figure: more are unreadable, and ea
 MAX_CASE_FIGURES = 16  # figures of a family drawn one per case: a 130-case study spent ~500 s drawing them all
 
 
+EXTREME_COLUMNS = ("amplitude",)  # manifest scalars whose largest and smallest case every capped sample draws
+
+
 @dataclass
 class Sample:
     """The cases a figure draws: ``rows`` (manifest rows) out of ``total`` successful cases.
 
-    Chosen from the manifest alone, so a figure reads the case files of its sample and no others."""
+    Chosen from the manifest alone, so a figure reads the case files of its sample and no others.
+    ``extremes``: the manifest scalars whose largest and smallest case were forced into the sample."""
 
     rows: list[dict[str, Any]]
     total: int
+    extremes: tuple[str, ...] = ()
 
     @property
     def partial(self) -> bool:
@@ -30,7 +35,8 @@ class Sample:
         """'12 of 10,000 cases (evenly spread, first and last included)' when a sample, else ''."""
         if not self.partial:
             return ""
-        return f"{len(self.rows):,} of {self.total:,} {what} (evenly spread, first and last included)"
+        also = f"; largest and smallest {', '.join(self.extremes)}" if self.extremes else ""
+        return f"{len(self.rows):,} of {self.total:,} {what} (evenly spread, first and last included{also})"
 
     def read(self, stored) -> list[tuple[dict[str, Any], Any, dict[str, str]]]:
         """(row, frame, units) of the sample: its case files and no others."""
@@ -39,25 +45,49 @@ class Sample:
 
 def spread(n: int, limit: int, include: Iterable[int] = ()) -> list[int]:
     """Up to ``limit`` positions of ``range(n)``, evenly spread with the first and last among them, plus
-    ``include`` (positions that must be drawn, e.g. named cases), in order."""
+    ``include`` (positions that must be drawn, e.g. named cases; the first ``limit`` of them when there are
+    more), in order."""
     if n <= limit:
         return list(range(n))
-    must = sorted({int(i) for i in include if 0 <= int(i) < n})
+    must = list(dict.fromkeys(int(i) for i in include if 0 <= int(i) < n))[:limit]
     picked = set(must)
     if limit > len(must):
         picked.update(int(i) for i in np.round(np.linspace(0, n - 1, limit - len(must))))
     return sorted(picked)
 
 
-def sample_cases(stored, limit: int | None = None, include: Iterable[int] = ()) -> Sample:
+def extreme_positions(rows: list[dict[str, Any]], columns: Iterable[str]) -> tuple[list[int], tuple[str, ...]]:
+    """Positions in ``rows`` of the largest and smallest finite value of each column (the columns that have
+    one), and those columns: the cases a reader of a capped figure looks for first."""
+    positions: list[int] = []
+    used: list[str] = []
+    for name in dict.fromkeys(columns):
+        values = np.array([as_number(r.get(name)) for r in rows])
+        if not np.isfinite(values).any():
+            continue
+        positions += [int(np.nanargmax(values)), int(np.nanargmin(values))]
+        used.append(name)
+    return positions, tuple(used)
+
+
+def sample_cases(stored, limit: int | None = None, include: Iterable[int] = (),
+                 extremes: Iterable[str] = EXTREME_COLUMNS) -> Sample:
     """At most ``limit`` (default ``MAX_PLOTTED_CASES``) of the study's successful cases (``spread``) as
     manifest rows, no case file read.
 
-    ``include``: case numbers that are always drawn (when the study has them)."""
+    ``include``: case numbers that are always drawn (when the study has them); when the study has more cases
+    than ``limit``, so are the cases of the largest and smallest value of each of ``extremes`` (manifest
+    scalars; those it lacks are ignored)."""
     rows = stored.ok_rows()
+    limit = MAX_PLOTTED_CASES if limit is None else limit
     at = {int(r["case"]): k for k, r in enumerate(rows)}
-    keep = spread(len(rows), MAX_PLOTTED_CASES if limit is None else limit, [at[c] for c in include if c in at])
-    return Sample([rows[k] for k in keep], len(rows))
+    must = [at[c] for c in include if c in at]
+    used: tuple[str, ...] = ()
+    if len(rows) > limit:
+        forced, used = extreme_positions(rows, [c for c in extremes if c in stored.manifest])
+        must += forced
+    keep = spread(len(rows), limit, must)
+    return Sample([rows[k] for k in keep], len(rows), used)
 
 
 def noted(title: str, note: str) -> str:
@@ -78,8 +108,10 @@ def per_case_figures(stored, prefix: str, draw: Callable[[dict[str, Any], Any, d
     Without ``frames`` the figures are drawn from the manifest rows alone (``frame`` None, no case file read).
     Figures of this family left from an earlier run and not drawn now are removed, so the report shows this run's.
     ``draw`` may return None (nothing to draw for that case). When cases are left out and ``summary`` names
-    manifest scalars, ``plots/<prefix>summary.png`` shows them for every case (``scalar_summary``)."""
-    sample = sample_cases(stored, MAX_CASE_FIGURES if limit is None else limit)
+    manifest scalars, ``plots/<prefix>summary.png`` shows them for every case (``scalar_summary``), and the
+    cases of their largest and smallest values are among those drawn."""
+    sample = sample_cases(stored, MAX_CASE_FIGURES if limit is None else limit,
+                          extremes=(*EXTREME_COLUMNS, *summary))
     note = sample.note("cases have a figure of this kind")
     cases = stored.read_cases(sample.rows) if frames else ((row, None, {}) for row in sample.rows)
     paths = [p for row, frame, units in cases

@@ -249,7 +249,8 @@ def plot_amplitude_sweep(stored: StoredStudy) -> list[Path]:
                            note))
         return save_figure(fig, path)
 
-    return per_case_figures(stored, "bifurcation_case-", draw)
+    return per_case_figures(stored, "bifurcation_case-", draw,
+                            summary=("first_amplitude_not_period1_up", "max_period_found_up", "max_period_found_down"))
 
 
 
@@ -283,5 +284,6 @@ def plot_basin_map(stored: StoredStudy) -> list[Path]:
         ax.set_title(noted(f"{title}\n{stored.label(row)}: basins of attraction", note))
         return save_figure(fig, path)
 
-    return per_case_figures(stored, "basins_case-", draw)
+    return per_case_figures(stored, "basins_case-", draw,
+                            summary=("attractors", "largest_basin_share", "escaped_share"))
 

@@ -134,4 +134,4 @@ def plot_regime_map(stored: StoredStudy) -> list[Path]:
         fig.suptitle(noted(f"{title}\n{stored.label(row)}", note))
         return save_figure(fig, path)
 
-    return per_case_figures(stored, "regime_map_case-", draw)
+    return per_case_figures(stored, "regime_map_case-", draw, summary=("share_chaotic", "largest_exponent", "max_period"))
