@@ -11,18 +11,36 @@ reading the rest. Printed: min and median of the rounds, the ratio of each, the 
 held by the read frames (tracemalloc peak, one extra round each), and the load average.
 
 Run: python benchmarks/bench_plotting.py [--quick]  (--quick: 500 cases)
+
+Second part, every figure of the main job, this tree against an earlier commit (default a195c8b, the
+landing before the drawing was cut; issue 14):
+
+    python benchmarks/bench_plotting.py --main-job [--folder DIR] [--rev REV] [--rounds N]
+
+DIR is a filled main-job folder (``cjoint run studies/thesis --out DIR``; default CJOINT_BENCH_MAIN; without
+either the main job is run once into a temporary folder first). The earlier commit's ``runner`` and claims are
+unpacked with ``git archive`` into a temporary folder; each side draws its own copy of DIR in a fresh
+process (``draw_every_figure.py``: kind figures and claim figures, timed inside that process, imports and
+claim judging excluded), alternating old/new and swapping the order every round. Printed: each round's
+drawing seconds and the load average, min and median per side, and their ratios new/old. When
+CJOINT_BENCH_MAIN is set, ``run_all.py plotting`` runs this part too.
 """
 
 from __future__ import annotations
 
+import argparse
+import json
+import os
+import shutil
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
 import tracemalloc
 from pathlib import Path
 
-from _common import machine
+from _common import ROOT, machine
 
 from runner.cli import main
 from runner.plotting import common, plot_study
@@ -110,5 +128,60 @@ def run() -> None:
         print(machine())
 
 
+def draw_folder(source: Path, folder: Path) -> dict:
+    """``draw_every_figure.py`` on ``folder`` in a fresh process with ``source``'s ``runner`` first on the path."""
+    env = {**os.environ, "PYTHONPATH": str(source), "MPLBACKEND": "Agg"}
+    done = subprocess.run([sys.executable, str(Path(__file__).with_name("draw_every_figure.py")), str(folder)],
+                          cwd=source, env=env, check=True, capture_output=True, text=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def main_job(argv: list[str]) -> None:
+    parser = argparse.ArgumentParser(description="every figure of the main job: this tree against REV")
+    parser.add_argument("--main-job", action="store_true")
+    parser.add_argument("--folder", type=Path, default=os.environ.get("CJOINT_BENCH_MAIN"))
+    parser.add_argument("--rev", default="a195c8b")
+    parser.add_argument("--rounds", type=int, default=3)
+    args = parser.parse_args(argv)
+    print(machine())
+    with tempfile.TemporaryDirectory(prefix="cjoint-bench-figures-") as tmp:
+        base = Path(tmp)
+        old = base / "old-tree"
+        old.mkdir()
+        archive = subprocess.run(["git", "-C", str(ROOT), "archive", args.rev, "runner", "results/reference"],
+                                 check=True, capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", str(old)], input=archive, check=True)
+        folder = args.folder
+        if folder is None:
+            folder = base / "filled"
+            print("no --folder: running the main job once to fill one ...", flush=True)
+            subprocess.run([sys.executable, "-m", "runner.cli", "run", "studies/thesis", "--out", str(folder), "-q"],
+                           cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)}, check=True,
+                           stdout=subprocess.DEVNULL)
+        sides = {"old": old, "new": ROOT}
+        copies = {side: base / f"{side}-folder" for side in sides}
+        for side, copy in copies.items():
+            shutil.copytree(folder, copy)
+        times: dict[str, list[float]] = {side: [] for side in sides}
+        for k in range(args.rounds):
+            for side in (("old", "new") if k % 2 == 0 else ("new", "old")):
+                load = os.getloadavg()[0]
+                got = draw_folder(sides[side], copies[side])
+                times[side].append(got["total_s"])
+                print(f"round {k + 1} {side}: {got['figures']} figures of {got['studies']} studies, "
+                      f"{got['total_s']:.1f} s (kind figures {got['kind_s']:.1f} s, claim figures "
+                      f"{got['claims_s']:.1f} s), load {load:.1f} -> {os.getloadavg()[0]:.1f}", flush=True)
+        for side, t in times.items():
+            print(f"{side}: min {min(t):.1f} s, median {statistics.median(t):.1f} s")
+        new, old_t = times["new"], times["old"]
+        print(f"new / old: min {min(new) / min(old_t):.2f}, median {statistics.median(new) / statistics.median(old_t):.2f} "
+              f"({args.rounds} alternating rounds against {args.rev})")
+
+
 if __name__ == "__main__":
-    run()
+    if "--main-job" in sys.argv:
+        main_job(sys.argv[1:])
+    else:
+        run()
+        if os.environ.get("CJOINT_BENCH_MAIN"):
+            main_job(["--main-job"])
