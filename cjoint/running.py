@@ -63,13 +63,14 @@ def run(path: str | os.PathLike[str], out: str | os.PathLike[str] = "results", *
     opts = RunOptions(executor=executor, workers=workers or os.cpu_count(), scheduler=scheduler, force=force,
                       backend=backend, progress=progress)
     with one_pool_per_run():  # the workers of this call only: they see its environment, and end with it
-        summary = run_study(study, out, opts, local)
+        summary = run_study(study, out, opts, local, reference if report else None)  # its report drawn with it
     if summary.interrupted:
         raise KeyboardInterrupt(f"{summary.line()}: finished cases are kept; run again to resume")
     if report:
         from runner.report import write_reports
 
-        write_reports(local or out, reference)
+        judged = {} if summary.verdicts is None else {summary.name: summary.verdicts}
+        write_reports(local or out, reference, judged=judged)  # the index, and reports of the folder's other studies
     if summary.failed:
         warnings.warn(f"{summary.failed} of {summary.cases} cases of {summary.name} failed; their errors are in "
                       f"the 'error' column of cjoint.load({str(summary.local_copy or summary.folder)!r})", RuntimeWarning, stacklevel=2)

@@ -1,10 +1,11 @@
-"""Run validated studies end to end: tasks -> executor -> manifest, provenance, plots."""
+"""Run validated studies end to end: tasks -> executor -> manifest, provenance (the compute phase), then plots
+and reports (the drawing phase, ``runner.drawing``)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import os
 
@@ -17,6 +18,9 @@ from .store import StudyStore, open_store
 from .study import Study
 from .frames import UNITS_NAME
 from .study.flatten import column_types, flatten
+
+if TYPE_CHECKING:
+    from .drawing import Pending
 
 
 @dataclass
@@ -31,6 +35,7 @@ class StudySummary:
     plots: list[Path]
     interrupted: bool = False
     local_copy: Path | None = None  # a URL run's local copy of the study, where its plots are
+    verdicts: Any = None  # the study's StudyVerdicts when its report was written with it (``run_study(reference=)``)
 
     def line(self) -> str:
         state = "INTERRUPTED" if self.interrupted else ("ok" if self.failed == 0 else "FAILED CASES")
@@ -61,20 +66,52 @@ def _say(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 
 
-def run_study(study: Study, root: Path | str, opts: RunOptions, local_copy: Path | None = None) -> StudySummary:
-    """Run a study into ``root/<name>`` holding the folder's lock (a second run into it waits).
+def run_study(study: Study, root: Path | str, opts: RunOptions, local_copy: Path | None = None,
+              reference: Path | None = None) -> StudySummary:
+    """Run a study into ``root/<name>`` holding the folder's lock (a second run into it waits): its cases,
+    then its figures and, with ``reference`` (the claims folder), its report and verdicts, all here.
 
     ``root`` is a local folder or an object store URL (``runner.locations``). For a URL the
-    plots are drawn in a local copy of the study under ``local_copy`` (none without it)."""
+    plots are drawn in a local copy of the study under ``local_copy`` (none without it).
+    ``cjoint run`` computes the next study while this one is drawn (``compute_study``, ``runner.drawing``)."""
+    from .drawing import Drawings, finish
+
+    with Drawings() as drawings:
+        drawings.add(compute_study(study, root, opts, local_copy, reference))
+        return finish(next(drawings.finished(wait=True)))
+
+
+def compute_study(study: Study, root: Path | str, opts: RunOptions, local_copy: Path | None = None,
+                  reference: Path | None = None) -> "Pending":
+    """A study's compute phase: its cases, manifest, units and provenance, written under the folder's lock,
+    which the returned ``Pending`` keeps for the drawing (``runner.drawing.Drawings`` draws it, then releases).
+
+    For a URL root the study is then copied into ``local_copy`` (under that folder's lock too), where it is
+    drawn; without ``local_copy``, or when the run was interrupted, nothing is to be drawn (``job`` None)."""
+    from .drawing import DRAW_FAULT_ENV, DrawJob, Pending
+
     store = open_store(root, study.name)
-    lock = store.lock(on_wait=_say)
+    locks = [store.lock(on_wait=_say)]
     try:
-        return _run_locked(study, store, opts, local_copy)
-    finally:
-        lock.release()
+        summary, outcome = _compute_locked(study, store, opts)
+        job = None
+        if not outcome.interrupted:
+            fault = os.environ.get(DRAW_FAULT_ENV)
+            ref = None if reference is None else str(reference)
+            if not is_url(store.root):
+                job = DrawJob(study.kind, str(store.root), study.name, ref, fault)
+            elif local_copy is not None:
+                copy = _local_copy(store, Path(local_copy), locks)
+                summary.local_copy = copy.dir
+                job = DrawJob(study.kind, str(copy.root), study.name, ref, fault)
+    except BaseException:
+        for lock in reversed(locks):
+            lock.release()
+        raise
+    return Pending(summary, locks, job)
 
 
-def _run_locked(study: Study, store: StudyStore, opts: RunOptions, local_copy: Path | None) -> StudySummary:
+def _compute_locked(study: Study, store: StudyStore, opts: RunOptions) -> tuple[StudySummary, Outcome]:
     import time
 
     start_wall, started = time.perf_counter(), now()
@@ -90,55 +127,28 @@ def _run_locked(study: Study, store: StudyStore, opts: RunOptions, local_copy: P
     columns = [*MANIFEST_COLUMNS, *dict.fromkeys(k for p in params for k in p)]  # for a manifest without rows
     store.write_manifest(records, units, meta, columns, types={**column_types(study.cases), **_list_types(study)})
     store.write_json(UNITS_NAME, store.units())
-
-    def write_provenance() -> None:
-        store.write_json("provenance.json", provenance(study.path, study.content_hash, started, now(), {
-            "study": study.name, "kind": study.kind, "overrides": study.overrides, "executor": opts.executor,
-            "workers": opts.workers, "backend": opts.backend or "per study file", "cases": len(tasks),
-            "cases_run": outcome.ran, "cases_reused": outcome.skipped, "interrupted": outcome.interrupted,
-            "store": {"location": str(store.location if remote else Path(store.location).resolve()),
-                      "mode": outcome.store_mode, "why": outcome.store_mode_reason},
-            **_fmu_checksums(study, opts.backend)}))
-
-    plots: list[Path] = []
-    copy = None
-    if remote:  # the results are complete in the store; then the local copy, where the plots are drawn
-        write_provenance()
-        if local_copy is not None and not outcome.interrupted:
-            copy, plots = _plots_in_local_copy(study, store, Path(local_copy))
-    else:
-        if not outcome.interrupted:
-            plots = _plots(study, store)
-        write_provenance()
-    return StudySummary(study.name, store.location, len(tasks), outcome.ok, outcome.failed, outcome.skipped,
-                        time.perf_counter() - start_wall, plots, outcome.interrupted,
-                        copy.dir if copy is not None else None)
+    # written before the drawing: the results are complete whatever becomes of it
+    store.write_json("provenance.json", provenance(study.path, study.content_hash, started, now(), {
+        "study": study.name, "kind": study.kind, "overrides": study.overrides, "executor": opts.executor,
+        "workers": opts.workers, "backend": opts.backend or "per study file", "cases": len(tasks),
+        "cases_run": outcome.ran, "cases_reused": outcome.skipped, "interrupted": outcome.interrupted,
+        "store": {"location": str(store.location if remote else Path(store.location).resolve()),
+                  "mode": outcome.store_mode, "why": outcome.store_mode_reason},
+        **_fmu_checksums(study, opts.backend)}))
+    summary = StudySummary(study.name, store.location, len(tasks), outcome.ok, outcome.failed, outcome.skipped,
+                           time.perf_counter() - start_wall, [], outcome.interrupted)
+    return summary, outcome
 
 
-def _plots(study: Study, store: StudyStore) -> list[Path]:
-    """The kind's figures, drawn from the stored results; a failed plot is written down, the results stay."""
-    from .freshness import plot_if_stale
-
-    try:
-        plots = plot_if_stale(study.kind, store)  # redrawn unless code and data are as when last drawn
-        store.remove_file("plot_error.json")  # a stale error of an earlier run
-        return plots
-    except Exception as exc:  # a failed plot must not lose the computed results
-        store.write_json("plot_error.json", {"error": f"{type(exc).__name__}: {exc}"})
-        return []
-
-
-def _plots_in_local_copy(study: Study, remote: StudyStore, root: Path) -> tuple[StudyStore, list[Path]]:
-    """Copy a URL study into ``root/<name>`` and draw its plots there (holding that folder's lock)."""
+def _local_copy(remote: StudyStore, root: Path, locks: list) -> StudyStore:
+    """Copy a URL study into ``root/<name>`` (its plots and report are drawn there), taking that folder's lock
+    (appended to ``locks``: held until the drawing is written)."""
     from .object_store import mirror_study
 
     local = StudyStore(root, remote.name)
-    lock = local.lock(on_wait=_say)
-    try:
-        mirror_study(remote, local)
-        return local, _plots(study, local)
-    finally:
-        lock.release()
+    locks.append(local.lock(on_wait=_say))
+    mirror_study(remote, local)
+    return local
 
 
 def _list_types(study: Study) -> dict[str, Any]:

@@ -165,7 +165,7 @@ def test_run_update_baseline_accepts_a_fresh_run_and_refuses_overrides(tmp_path,
     study.write_text("name: tiny\nkind: free_vibration\nmodel: {inertia: 1.0, damping: 0.1, torque: {law: polynomial, "
                      "a: 4.0, y: 0.0}, gravity: {mode: 'off'}}\ninitial: {theta: 0.1}\nsimulation: {t_end: 2, dt: 0.01}\n")
     target, out = tmp_path / "baseline", tmp_path / "res"
-    common = ["--out", str(out), "--baseline", str(target), "-q", "--workers", "1", "--no-report"]
+    common = ["--out", str(out), "--baseline", str(target), "-q", "--workers", "1"]  # the baseline keeps verdicts
     assert main(["run", str(study), "--update-baseline", "--set", "model.damping=0.2", *common]) == 2
     assert not out.exists() and not target.exists()
     assert main(["run", str(study), "--update-baseline", *common]) == 0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 
 
@@ -72,10 +73,11 @@ def handle(args) -> int:
 
 
 def _handle(args) -> int:
+    from ..drawing import Drawings, finish
     from ..execution import RunOptions, one_pool_per_run
     from ..preflight import load_checked_studies
-    from ..progress import begin_run, finished_line
-    from ..run import run_study
+    from ..progress import begin_run, finished_line, run_position
+    from ..run import compute_study
     from ..study import StudyError, parse_override
     from ..study.problems import Problem
 
@@ -92,35 +94,54 @@ def _handle(args) -> int:
         check_executor(args.out, args.executor, args.workers or os.cpu_count())
     except OutLocationError as exc:
         raise StudyError([Problem("--out", None, "", str(exc))]) from None
-    if remote and args.update_baseline and args.no_report:
-        raise StudyError([Problem("--update-baseline", None, "--no-report", "with a URL --out the baseline is "
-                                  "taken from the local copy, which --no-report leaves out")])
+    if args.update_baseline and args.no_report:
+        raise StudyError([Problem("--update-baseline", None, "--no-report", "the baseline keeps each study's "
+                                  "verdicts.json, which --no-report does not write" + (
+                                      " (with a URL --out the baseline is taken from the local copy, which "
+                                      "--no-report leaves out)" if remote else "") + ": drop --no-report")])
     local = None if not remote or args.no_report else (args.report_dir or default_report_dir(args.out))
     overrides = dict(parse_override(o) for o in args.overrides)
     studies = load_checked_studies(args.targets, overrides, args.backend, args.reference, args.out, local)
     opts = RunOptions(executor=args.executor, workers=args.workers or os.cpu_count(), scheduler=args.scheduler,
                       force=args.force or args.update_baseline, backend=args.backend, progress=not args.quiet,
                       store_mode=args.store_mode)
-    worst = 0
-    summaries = []
     begin_run([len(study.cases) for study in studies])
-    with one_pool_per_run():  # the studies share the local workers, which end with the studies
+    reference = None if args.no_report else args.reference
+    summaries: list = []
+
+    def report(done) -> None:  # the summary lines of the studies drawn, in their order
+        for pending in done:
+            summary = finish(pending)
+            summaries.append(summary)
+            print(finished_line(summary.line(), pending.position), flush=True)
+            if pending.drawn is not None and pending.drawn.warning:
+                print(f"warning: {pending.drawn.warning}", file=sys.stderr)
+
+    # the studies share the local workers, which end with the studies; each study is drawn in a drawer process
+    # while the next one computes (one study alone: here, nothing to overlap)
+    with one_pool_per_run(), Drawings(opts.workers if len(studies) > 1 else 0) as drawings:
         for study in studies:
-            summary = run_study(study, args.out, opts, local)
-            summaries.append((study, summary))
-            print(finished_line(summary.line()), flush=True)
-            if summary.interrupted:
+            report(drawings.wait_for(study.name))  # a study named twice: its first run's drawing is done first
+            pending = compute_study(study, args.out, opts, local, reference)
+            pending.position = run_position()
+            drawings.add(pending)
+            report(drawings.finished())
+            if pending.summary.interrupted:  # Ctrl-C: the drawings still going are stopped, not waited for
+                for stopped in drawings.stop():
+                    line = (stopped.summary.line() if stopped is pending else
+                            f"{stopped.summary.name}: computed, its drawing stopped; run again to draw it")
+                    print(finished_line(line, stopped.position), flush=True)
                 print("interrupted: finished cases are kept; run again to resume")
                 return 130
-            if summary.failed:
-                worst = 1
+        report(drawings.finished(wait=True))
+    worst = 1 if any(s.failed for s in summaries) else 0
     if not args.no_report:
-        _report(local or args.out, args.reference)
+        _report(local or args.out, args.reference, {s.name: s.verdicts for s in summaries if s.verdicts is not None})
     if args.update_baseline:
         from ..regression.baseline import BaselineEntry, update_baseline
 
         entries = [BaselineEntry(study.name, study.path, summary.wall_time_s, summary.failed)
-                   for study, summary in summaries]
+                   for study, summary in zip(studies, summaries)]
         for message in update_baseline(local or args.out, entries, args.baseline):
             print(message)
     print(f"results in {args.out if remote else args.out.resolve()}")
@@ -129,13 +150,11 @@ def _handle(args) -> int:
     return worst
 
 
-def _report(root: Path, reference: Path) -> None:
-    import sys
-
+def _report(root: Path, reference: Path, judged: dict) -> None:
     from ..report import write_reports
     from .report import summary
 
-    written = write_reports(root, reference)
+    written = write_reports(root, reference, judged=judged)  # the run's studies were reported with their drawing
     print(summary(written))
     for error in written.errors:  # studies of earlier runs in the folder; this run's claims were checked up front
         print(f"warning: {error}", file=sys.stderr)

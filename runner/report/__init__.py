@@ -15,7 +15,7 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable
+from typing import Iterable, Mapping
 
 from ..freshness import forget
 from ..reference.claims_file import REFERENCE_DIR
@@ -23,7 +23,7 @@ from ..reference.verdicts_file import StudyVerdicts
 from .index import INDEX_NAME, read_study_verdicts, write_index
 from .study_report import REPORT_NAME, disagreement, write_study_report
 
-__all__ = ["INDEX_NAME", "REPORT_NAME", "Reports", "disagreement", "read_study_verdicts", "study_folders",
+__all__ = ["INDEX_NAME", "REPORT_NAME", "Reports", "disagreement", "read_study_verdicts", "report_study", "study_folders",
            "write_index", "write_reports", "write_study_report"]
 
 
@@ -45,22 +45,38 @@ class Reports:
         return [f"{s.study}: {s.error}" for s in self.studies if s.error]
 
 
-def write_reports(root: Path, reference_dir: Path = REFERENCE_DIR, studies: Iterable[Path] | None = None) -> Reports:
+def write_reports(root: Path, reference_dir: Path = REFERENCE_DIR, studies: Iterable[Path] | None = None,
+                  judged: Mapping[str, StudyVerdicts] | None = None) -> Reports:
     """Write every study's report.html and verdicts.json, then the index over them.
 
     A study whose report cannot be drawn gets a verdicts.json that holds the error, so the
-    index lists it and one broken study does not hide the others' verdicts.
+    index lists it and one broken study does not hide the others' verdicts. Studies in
+    ``judged`` (by folder name) had their report written already (a run draws each study's
+    report with its figures, ``runner.drawing``): their verdicts are taken as they are.
     """
     root = Path(root)
     folders = study_folders(root) if studies is None else list(studies)
+    judged = judged or {}
     written = []
     for folder in folders:
-        try:
-            written.append(write_study_report(folder, reference_dir, index_href=f"../{INDEX_NAME}"))
-        except Exception as exc:  # noqa: BLE001 - reported, the other studies go on
-            print(f"warning: report of {folder.name} failed: {type(exc).__name__}: {exc}", file=sys.stderr)
-            forget(folder, "verdicts")  # the verdicts.json below replaces any that was up to date
-            failed = StudyVerdicts(folder.name, error=f"report failed: {type(exc).__name__}: {exc}")
-            failed.write(folder)
-            written.append(failed)
+        if folder.name in judged:
+            written.append(judged[folder.name])
+            continue
+        verdicts, warning = report_study(folder, reference_dir)
+        if warning:
+            print(f"warning: {warning}", file=sys.stderr)
+        written.append(verdicts)
     return Reports(write_index(root, folders), written)
+
+
+def report_study(folder: Path, reference_dir: Path = REFERENCE_DIR) -> tuple[StudyVerdicts, str | None]:
+    """One study's report and verdicts; a report that fails leaves a verdicts.json holding the error (and the
+    warning to show, else None)."""
+    folder = Path(folder)
+    try:
+        return write_study_report(folder, reference_dir, index_href=f"../{INDEX_NAME}"), None
+    except Exception as exc:  # noqa: BLE001 - reported, the other studies go on
+        forget(folder, "verdicts")  # the verdicts.json below replaces any that was up to date
+        failed = StudyVerdicts(folder.name, error=f"report failed: {type(exc).__name__}: {exc}")
+        failed.write(folder)
+        return failed, f"report of {folder.name} failed: {type(exc).__name__}: {exc}"
