@@ -11,12 +11,13 @@ What holds whichever way a study is drawn:
 - the study folder's lock (and, for an object store run, the local copy's) is held until its
   drawing is written, so a second run into the folder waits, then reuses;
 - a failed figure is written to ``plot_error.json``, the results stay (``draw_plots``); a
-  drawer process that dies is replaced, its study drawn once more, then written down as failed;
+  drawer process that dies breaks its pool: each drawing of that pool is drawn once more in a
+  process of its own, and the one that dies again is written down as failed;
 - ``runner.freshness`` stamps an output only after it was drawn;
 - on Ctrl-C (or any error) the drawers are stopped at once and their temporary files removed;
   a stopped drawing leaves no stamp, so the next run draws it again.
 
-The summary line of a study is printed when its drawing is done, in the order of the studies.
+A study's summary line is printed when its cases are done; its figures follow.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Iterator
 
-DRAW_FAULT_ENV = "CJOINT_DRAW_FAULT"  # tests: "fail:<study>" or "hold:<study>:<file>" (comma-separated)
+DRAW_FAULT_ENV = "CJOINT_DRAW_FAULT"  # tests: "fail:<study>", "abort:<study>", "hold:<study>:<file>" (comma-separated)
 HOLD_LIMIT_S = 120.0  # a held drawing goes on after this, so a broken test cannot hang forever
 
 
@@ -61,6 +62,8 @@ def draw(job: DrawJob) -> Drawn:
     start = time.perf_counter()
     store = StudyStore(Path(job.root), job.name)
     _hold_for_tests(job)
+    if f"abort:{job.name}" in _faults(job):  # a drawer dying in native code
+        os.abort()
     plots = draw_plots(job.kind, store, job)
     verdicts = warning = None
     if job.reference_dir is not None:
@@ -113,10 +116,8 @@ class Pending:
     summary: Any  # runner.run.StudySummary
     locks: list[Any]
     job: DrawJob | None
-    position: str | None = None  # "study k/N" when it was computed (the summary line says it)
     future: Future | None = None
     drawn: Drawn | None = None
-    attempts: int = 0
 
     def release(self) -> None:
         locks, self.locks = self.locks, []
@@ -132,6 +133,7 @@ class Drawings:
     def __init__(self, processes: int = 0) -> None:
         self.processes = processes
         self.pool: ProcessPoolExecutor | None = None
+        self.submitted: set[Future] = set()  # the drawings of the current pool
         self.queue: list[Pending] = []
 
     def __enter__(self) -> "Drawings":
@@ -186,7 +188,7 @@ class Drawings:
         with ignoring_interrupts():
             if self.pool is not None:
                 stop_pool(self.pool)
-                self.pool = None
+                self.pool, self.submitted = None, set()
             for pending in self.queue:
                 if pending.job is not None:
                     _remove_dead_temporaries(pending.job)
@@ -202,9 +204,9 @@ class Drawings:
             from .execution.local_pool import forkserver_context
 
             self.pool = ProcessPoolExecutor(max_workers=self.processes, mp_context=forkserver_context())
-        pending.attempts += 1
         with deferring_interrupts():  # submitting may start a drawer: none may start unknown to the pool
             pending.future = self.pool.submit(draw, pending.job)
+        self.submitted.add(pending.future)
 
     def _settle(self, pending: Pending, block: bool) -> bool:
         """Whether ``pending`` is drawn (its result taken, with ``block`` after waiting for it)."""
@@ -217,27 +219,38 @@ class Drawings:
         wait([future])
         try:
             pending.drawn = future.result()
-        except BrokenProcessPool:  # a drawer died (in native code): a new pool, its studies drawn once more
-            if any(p is pending for p in self._replace_broken_pool()):
-                return self._settle(pending, block)
-            pending.drawn = self._failed(pending, "the drawing process died (crash in native code or abort)")
+        except BrokenProcessPool:  # a drawer died (in native code) and broke its pool: each of the pool's
+            self._end_broken(future)  # drawings is drawn once more, alone, and the one that dies again fails
+            pending.drawn = self._alone(pending)
         except Exception as exc:  # noqa: BLE001 - the drawing failed outside the figures: written down, results kept
             pending.drawn = self._failed(pending, f"{type(exc).__name__}: {exc}")
         return True
 
-    def _replace_broken_pool(self) -> list[Pending]:
-        """End the broken pool; its drawings drawn fewer than twice go to a new one (returned)."""
+    def _end_broken(self, future: Future) -> None:
+        """End the pool ``future`` broke, if it is still the current one (later drawings get a new one)."""
         from .execution.local_pool import stop_pool
 
-        if self.pool is not None:
+        if self.pool is not None and future in self.submitted:
             stop_pool(self.pool)
-            self.pool = None
-        broken = [p for p in self.queue if p.future is not None and p.drawn is None and p.future.done()
-                  and isinstance(p.future.exception(), BrokenProcessPool) and p.attempts < 2]
-        for pending in broken:
-            _remove_dead_temporaries(pending.job)
-            self._submit(pending)
-        return broken
+            self.pool, self.submitted = None, set()
+
+    def _alone(self, pending: Pending) -> Drawn:
+        from .execution.local_pool import forkserver_context, stop_pool
+        from .interrupts import deferring_interrupts
+
+        assert pending.job is not None
+        _remove_dead_temporaries(pending.job)
+        alone = ProcessPoolExecutor(max_workers=1, mp_context=forkserver_context())
+        try:
+            with deferring_interrupts():
+                future = alone.submit(draw, pending.job)
+            return future.result()
+        except BrokenProcessPool:
+            return self._failed(pending, "the drawing process died (crash in native code or abort)")
+        except Exception as exc:  # noqa: BLE001
+            return self._failed(pending, f"{type(exc).__name__}: {exc}")
+        finally:
+            stop_pool(alone)
 
     @staticmethod
     def _failed(pending: Pending, error: str) -> Drawn:

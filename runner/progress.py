@@ -16,8 +16,7 @@ as soon as its files are written (``local_pool``: through a queue, while the res
 chunk runs), not when its whole chunk is done. On Dask a chunk still comes back whole.
 
 ``begin_run`` (``cjoint run``) states the run's studies; ``study_progress`` wraps one
-study's execution; ``finished_line`` is the summary line with the run's position, printed
-when the study's drawing is done (the next study may be computing by then). Without
+study's execution; ``finished_line`` is the summary line with the run's position. Without
 ``begin_run`` (``cjoint.run``, one study) a study is "study 1/1".
 """
 
@@ -120,19 +119,12 @@ def study_progress(name: str, total: int, enabled: bool,
             yield advance
 
 
-def run_position() -> str | None:
-    """"study k/N" of the study being run (None outside a run), kept for its summary line: the line comes
-    when the study is drawn, perhaps while the next one computes (``runner.drawing``)."""
-    return None if _current is None else _current.position()
-
-
-def finished_line(line: str, position: str | None = None) -> str:
-    """A study's summary line with its position in the run (``position``, else the current study's) and the
-    run's ETA."""
+def finished_line(line: str) -> str:
+    """A study's summary line with its position in the run and the run's ETA."""
     run = _current
     if run is None:
         return line
-    return f"[{position or run.position()}] {line}" + ("" if run.done >= run.total else f"; {run.eta_text()}")
+    return f"[{run.position()}] {line}" + ("" if run.done >= run.total else f"; {run.eta_text()}")
 
 
 def _count(run: RunProgress, record: Any) -> None:

@@ -76,7 +76,7 @@ def _handle(args) -> int:
     from ..drawing import Drawings, finish
     from ..execution import RunOptions, one_pool_per_run
     from ..preflight import load_checked_studies
-    from ..progress import begin_run, finished_line, run_position
+    from ..progress import begin_run, finished_line
     from ..run import compute_study
     from ..study import StudyError, parse_override
     from ..study.problems import Problem
@@ -109,11 +109,9 @@ def _handle(args) -> int:
     reference = None if args.no_report else args.reference
     summaries: list = []
 
-    def report(done) -> None:  # the summary lines of the studies drawn, in their order
+    def drawn(done) -> None:  # the studies drawn, in their order, with any warning of their drawing
         for pending in done:
-            summary = finish(pending)
-            summaries.append(summary)
-            print(finished_line(summary.line(), pending.position), flush=True)
+            summaries.append(finish(pending))
             if pending.drawn is not None and pending.drawn.warning:
                 print(f"warning: {pending.drawn.warning}", file=sys.stderr)
 
@@ -121,19 +119,18 @@ def _handle(args) -> int:
     # while the next one computes (one study alone: here, nothing to overlap)
     with one_pool_per_run(), Drawings(opts.workers if len(studies) > 1 else 0) as drawings:
         for study in studies:
-            report(drawings.wait_for(study.name))  # a study named twice: its first run's drawing is done first
+            drawn(drawings.wait_for(study.name))  # a study named twice: its first run's drawing is done first
             pending = compute_study(study, args.out, opts, local, reference)
-            pending.position = run_position()
+            print(finished_line(pending.summary.line()), flush=True)  # its cases are done; its figures follow
             drawings.add(pending)
-            report(drawings.finished())
+            drawn(drawings.finished())
             if pending.summary.interrupted:  # Ctrl-C: the drawings still going are stopped, not waited for
                 for stopped in drawings.stop():
-                    line = (stopped.summary.line() if stopped is pending else
-                            f"{stopped.summary.name}: computed, its drawing stopped; run again to draw it")
-                    print(finished_line(line, stopped.position), flush=True)
+                    if stopped is not pending:
+                        print(f"{stopped.summary.name}: drawing stopped; run again to draw it")
                 print("interrupted: finished cases are kept; run again to resume")
                 return 130
-        report(drawings.finished(wait=True))
+        drawn(drawings.finished(wait=True))
     worst = 1 if any(s.failed for s in summaries) else 0
     if not args.no_report:
         _report(local or args.out, args.reference, {s.name: s.verdicts for s in summaries if s.verdicts is not None})
