@@ -9,7 +9,8 @@ next study's computing; one study's drawing is in-process when there is nothing 
 What holds whichever way a study is drawn:
 
 - the study folder's lock (and, for an object store run, the local copy's) is held until its
-  drawing is written, so a second run into the folder waits, then reuses;
+  drawing is written, so a second run into the folder waits, then reuses (the studies of one run
+  have distinct names, ``runner.preflight``, so a run never waits for a lock it holds itself);
 - a failed figure is written to ``plot_error.json``, the results stay (``draw_plots``); a
   drawer process that dies breaks its pool: each drawing of that pool is drawn once more in a
   process of its own, and the one that dies again is written down as failed;
@@ -128,7 +129,7 @@ class Pending:
 class Drawings:
     """The drawings of a run, in order: drawn here one after another (``processes=0``) or in a pool of
     ``processes`` drawer processes while the caller computes the next study. Use it as a context
-    manager: leaving it normally waits for every drawing; leaving it by an error or Ctrl-C stops them."""
+    manager: leaving it waits for every drawing, unless it is left by Ctrl-C, which stops them."""
 
     def __init__(self, processes: int = 0) -> None:
         self.processes = processes
@@ -140,10 +141,13 @@ class Drawings:
         return self
 
     def __exit__(self, kind, exc, tb) -> None:
-        if kind is None:
-            for _ in self.finished(wait=True):
-                pass
-        else:
+        """Normally, and on an error of a later study: the drawings are finished (those studies' results are
+        whole); on Ctrl-C they are stopped."""
+        try:
+            if kind is None or issubclass(kind, Exception):
+                for _ in self.finished(wait=True):
+                    pass
+        finally:
             self.stop()
 
     # -- the caller's side -----------------------------------------------------------------
@@ -166,18 +170,6 @@ class Drawings:
             self.queue.pop(0)
             head.release()
             yield head
-
-    def wait_for(self, name: str) -> list[Pending]:
-        """Finish every drawing up to the last of study ``name`` (a run naming one study twice would otherwise
-        wait for a lock it holds itself); returns those finished."""
-        if not any(p.summary.name == name for p in self.queue):
-            return []
-        out = []
-        for pending in self.finished(wait=True):
-            out.append(pending)
-            if not any(p.summary.name == name for p in self.queue):
-                break
-        return out
 
     def stop(self) -> list[Pending]:
         """Stop every drawing now (Ctrl-C, an error): drawers ended, their temporaries removed, locks released;

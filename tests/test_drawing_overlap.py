@@ -201,3 +201,4 @@ def test_update_baseline_without_reports_is_refused(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "--no-report" in err and "verdicts.json" in err and "Traceback" not in err
     assert not out.exists() and not (tmp_path / "baseline").exists()
+

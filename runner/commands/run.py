@@ -119,7 +119,6 @@ def _handle(args) -> int:
     # while the next one computes (one study alone: here, nothing to overlap)
     with one_pool_per_run(), Drawings(opts.workers if len(studies) > 1 else 0) as drawings:
         for study in studies:
-            drawn(drawings.wait_for(study.name))  # a study named twice: its first run's drawing is done first
             pending = compute_study(study, args.out, opts, local, reference)
             print(finished_line(pending.summary.line()), flush=True)  # its cases are done; its figures follow
             drawings.add(pending)
