@@ -20,7 +20,6 @@ from .worker import failed_record, report_batches, run_batches, run_chunk, run_t
 
 STOP_GRACE_S = 2.0  # a worker told to stop that is still alive after this is killed
 POLL_S = 0.2  # how often the parent looks for finished batches while chunks run
-SMALL_IN_POOL = False  # a one-chunk study on the run's started pool rather than in this process (measured: see run_local)
 
 
 def forkserver_context():
@@ -226,8 +225,7 @@ def run_local(chunks: list[list[CaseTask]], workers: int) -> Iterator[CaseRecord
     another. On Ctrl-C (or when the caller stops reading) the workers are stopped at once
     (``stop_pool``). Within ``one_pool_per_run`` the pool is the run's; outside, this study's.
     """
-    warm = SMALL_IN_POOL and _RUN is not None and _RUN.pool is not None and _RUN.workers == workers
-    if workers <= 1 or not chunks or (len(chunks) == 1 and not warm):
+    if workers <= 1 or len(chunks) <= 1:
         for chunk in chunks:
             for batch in run_batches(chunk):
                 yield from batch
