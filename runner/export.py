@@ -3,7 +3,7 @@
 Layout under the export folder (default ``<study>/export/``):
 
     cases.csv                 the manifest, one row per case
-    cases/case-0000.csv       each stored case
+    cases/case-0000.csv       each stored case (one file per case, whatever the results' layout)
     units.json                column -> unit of the manifest and of the case files
 
 JSON writes the same files as ``.json`` lists of records (``pandas.read_json(f, orient="records")``)
@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .frames import case_frame, case_numbers, manifest_frame, study_store, study_units
+from .frames import case_frames, manifest_frame, study_store, study_units
 from .store import StoreError, atomic_write_bytes
 
 FORMATS = ("csv", "json")
@@ -56,8 +56,8 @@ def export_study(study_dir: Path, fmt: str = "csv", out: Path | None = None) -> 
     units = study_units(store.dir)
     done.files.append(_write(manifest, out, Path(f"cases.{fmt}"), fmt))
     keep = set()
-    for case in case_numbers(store.dir):
-        frame = case_frame(store.dir, case)
+    for frame in case_frames(store, store.stored_cases()):
+        case = frame.attrs["case"]
         name = Path("cases") / f"case-{case:04d}.{fmt}"
         keep.add(name.name)
         done.files.append(_write(frame, out, name, fmt))

@@ -92,21 +92,25 @@ def case_frame(study_dir: Path | str, case: int) -> pd.DataFrame:
     ``case``, ``kind``, ``scalars`` (the case's derived scalars) and ``scalar_units``."""
     store = study_store(study_dir)
     case = int(case)
-    path = store.case_path(case)
-    if not path.is_file():
+    if not store.has_case(case):
         raise FileNotFoundError(_missing_case(store, case))
-    table = pq.read_table(path)
-    frame = table.to_pandas()
-    meta = _meta(table.schema)
-    frame.attrs.update({
-        "units": _units(table.schema),
-        "study": meta.get("study", store.name),
-        "case": case,
-        "kind": meta.get("kind"),
-        "scalars": dict(meta.get("scalars", {})),
-        "scalar_units": dict(meta.get("scalar_units", {})),
-    })
-    return frame
+    return next(iter(case_frames(store, [case])))
+
+
+def case_frames(store: StudyStore, cases: list[int]):
+    """``case_frame`` of many cases of one study, each batch file read once for its cases in a row."""
+    for case, table in store.case_tables(cases):
+        frame = table.to_pandas()
+        meta = _meta(table.schema)
+        frame.attrs.update({
+            "units": _units(table.schema),
+            "study": meta.get("study", store.name),
+            "case": case,
+            "kind": meta.get("kind"),
+            "scalars": dict(meta.get("scalars", {})),
+            "scalar_units": dict(meta.get("scalar_units", {})),
+        })
+        yield frame
 
 
 def study_units(study_dir: Path | str) -> dict[str, dict[str, str]]:
@@ -118,9 +122,8 @@ def study_units(study_dir: Path | str) -> dict[str, dict[str, str]]:
 
 
 def case_numbers(study_dir: Path | str) -> list[int]:
-    """The cases that have a stored file, in order."""
-    store = study_store(study_dir)
-    return sorted(int(p.stem.split("-")[1]) for p in (store.dir / "cases").glob("case-*.parquet"))
+    """The cases that have a stored copy, in order."""
+    return study_store(study_dir).stored_cases()
 
 
 def _missing_case(store: StudyStore, case: int) -> str:
@@ -131,16 +134,15 @@ def _missing_case(store: StudyStore, case: int) -> str:
         span = f"{min(cases)}..{max(cases)}" if cases else "none"
         return f"study {store.name} has no case {case} (cases {span})"
     status, error = row.iloc[0]["status"], row.iloc[0]["error"]
-    return f"case {case} of study {store.name} has no stored file (status {status}{': ' + error if error else ''})"
+    return f"case {case} of study {store.name} is not stored (status {status}{': ' + error if error else ''})"
 
 
 def _scalar_names(store: StudyStore, manifest: pd.DataFrame) -> set[str]:
-    """Derived scalars, as the case files' metadata names them (the manifest alone cannot tell them apart)."""
+    """Derived scalars, as the cases' metadata names them (the manifest alone cannot tell them apart;
+    footers only)."""
     names: set[str] = set()
     for case in manifest["case"]:
-        path = store.case_path(int(case))
-        if path.is_file():
-            names.update(_meta(pq.read_schema(path)).get("scalars", {}))
+        names.update((store.case_meta(int(case)) or {}).get("scalars", {}))
     return names
 
 

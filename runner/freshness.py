@@ -76,7 +76,7 @@ def study_data_digest(folder: Path) -> str:
         writer.write_table(table)
     h = hashlib.sha256(sink.getvalue().to_pybytes())
     extra = [folder / "units.json"] if (folder / "units.json").is_file() else []
-    _update_with_files(h, extra + sorted((folder / "cases").glob("case-*.parquet")), folder)
+    _update_with_files(h, extra + sorted((folder / "cases").glob("*.parquet")), folder)  # batch and old-layout files
     return h.hexdigest()
 
 

@@ -1,10 +1,10 @@
 """A study's results in an object store (``s3://``, ``gs://``, ``memory://``...) through fsspec.
 
 ``UrlStudyStore`` is ``StudyStore`` with its file operations on an fsspec filesystem, so the
-layout, the case files' bytes, their digests, the manifest, provenance and units.json are
+layout, the batch files' bytes, their digests, the manifest, provenance and units.json are
 the same as in a local folder. What differs, and why:
 
-- **no temporary names**: every file is serialised in memory and stored with one PUT. An
+- **no temporary names**: every file (a batch of cases: one PUT) is serialised in memory and stored with one PUT. An
   object store makes an object visible whole or not at all (a failed or killed upload leaves
   nothing under the name), which is what the local store gets from write-then-rename.
 - **no flock**: object stores have none; ``ObjectLock`` is a lock object (see there).
@@ -29,9 +29,10 @@ from typing import Any, Callable
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .files import StoreError, process_alive, table_digest
+from .files import StoreError, process_alive
 from .paths import LOCK_NAME
-from .store import DIGEST_KEY, META_KEY, StudyStore, parquet_options, reserved_name_problem
+from .case_batches import LEGACY_NAME
+from .store import StudyStore, parquet_options, reserved_name_problem
 
 #: protocols without folders: nothing to create before writing (s3fs's makedirs would create a bucket)
 OBJECT_PROTOCOLS = {"s3", "s3a", "gs", "gcs", "az", "abfs"}
@@ -125,8 +126,28 @@ class UrlStudyStore(StudyStore):
         except FileNotFoundError:
             pass
 
-    def case_files(self) -> list[str]:  # type: ignore[override]
-        return sorted(self.fs.glob(self._join("cases", "case-*.parquet")))
+    def _list(self, pattern: str) -> list[str]:  # type: ignore[override]
+        return sorted(self.fs.glob(self._join("cases", pattern)))
+
+    def _read_tables(self, paths: list[str]) -> list[pa.Table | Exception]:  # type: ignore[override]
+        """Whole objects, ``BATCH`` at a time concurrently, one GET each (resume reads the files holding
+        candidates; a large study would otherwise wait for one round trip per file)."""
+        out: list[pa.Table | Exception] = []
+        for start in range(0, len(paths), BATCH):
+            for data in get_many(self.fs, paths[start:start + BATCH]):
+                try:
+                    out.append(data if isinstance(data, Exception) else pq.read_table(pa.BufferReader(data)))
+                except Exception as exc:  # noqa: BLE001 - damaged: the caller runs its cases again
+                    out.append(exc)
+        return out
+
+    def read_file_bytes(self, name: str) -> bytes:
+        return get(self.fs, self._join("cases", name))
+
+    def case_dataset(self):
+        import pyarrow.dataset as ds
+
+        return ds.dataset(self.data_files(), format="parquet", filesystem=self.fs)
 
     def read_bytes(self, filename: str) -> bytes | None:
         try:
@@ -149,6 +170,7 @@ class UrlStudyStore(StudyStore):
         self.check_layout()
         if self.protocol not in OBJECT_PROTOCOLS:  # a filesystem with folders (memory://)
             self.fs.makedirs(self._join("cases"), exist_ok=True)
+        self.settle()  # a run killed before it settled left superseded copies
 
     def remove_dead_temporaries(self) -> int:
         return 0  # every object is written with one PUT: there are no temporary files
@@ -169,37 +191,6 @@ class UrlStudyStore(StudyStore):
                 except Exception:  # noqa: BLE001 - a footer past the tail, or the GET failed: read it plainly
                     schemas.append(self._read_schema(path))
         return schemas
-
-    def verified_case_meta(self, index: int, key: str | None = None) -> dict[str, Any] | None:
-        """As ``StudyStore.verified_case_meta``, with one GET per case (the footer alone would be a second)."""
-        try:
-            return _verified(get(self.fs, self.case_path(index)), key)
-        except FileNotFoundError:
-            return None
-
-    def verified_metas(self, keys: dict[int, str]) -> dict[int, dict[str, Any]]:
-        """The cases that can be reused, their objects fetched ``BATCH`` at a time concurrently (a resume
-        of a large study would otherwise wait for one round trip per case)."""
-        indices, found = list(keys), {}
-        for start in range(0, len(indices), BATCH):
-            chunk = indices[start:start + BATCH]
-            for index, data in zip(chunk, get_many(self.fs, [self.case_path(i) for i in chunk])):
-                meta = _verified(data, keys[index]) if isinstance(data, bytes) else None  # absent: run
-                if meta:
-                    found[index] = meta
-        return found
-
-
-def _verified(data: bytes, key: str | None) -> dict[str, Any] | None:
-    """The metadata of a case file's bytes when its key is ``key`` and its content matches its digest."""
-    try:
-        table = pq.read_table(pa.BufferReader(data))
-        meta = json.loads((table.schema.metadata or {})[META_KEY])
-    except Exception:  # noqa: BLE001 - damaged or foreign: run again
-        return None
-    if (key is not None and meta.get("key") != key) or not meta.get(DIGEST_KEY):
-        return None
-    return meta if table_digest(table) == meta[DIGEST_KEY] else None
 
 
 # -- the lock ----------------------------------------------------------------------------------
@@ -367,14 +358,14 @@ def _who(holder: dict[str, Any]) -> str:
 
 def mirror_study(remote: UrlStudyStore, local: StudyStore, batch: int = BATCH) -> int:
     """Copy a study's files from the object store into a local study folder (the plots and reports are
-    drawn there, and local readers use it); returns how many case files were copied.
+    drawn there, and local readers use it); returns how many batch files were copied.
 
-    Call with the local folder's lock held. Case files no longer in the store are removed from the
+    Call with the local folder's lock held. Files no longer in the store are removed from the
     copy, so it never shows a case the store has not got."""
     local.prepare()
-    names = remote.case_files()
+    names = remote.data_files()
     wanted = {posixpath.basename(p) for p in names}
-    for path in local.case_files():
+    for path in local.data_files():
         if path.name not in wanted:
             path.unlink(missing_ok=True)
     for start in range(0, len(names), batch):  # fsspec fetches a batch concurrently
@@ -382,7 +373,12 @@ def mirror_study(remote: UrlStudyStore, local: StudyStore, batch: int = BATCH) -
         for path, data in zip(chunk, get_many(remote.fs, chunk)):
             if isinstance(data, Exception):
                 raise StoreError(f"cannot copy {remote.url(path)}: {_reason(data)}")
-            local.write_case_bytes(int(posixpath.basename(path)[5:-8]), data)
+            name = posixpath.basename(path)
+            target = local._join("cases", name)
+            if LEGACY_NAME.match(name):
+                local._write_bytes(target, data)
+            else:
+                local.write_batch_bytes(name, data)
     for filename in ("cases.parquet", "provenance.json", "units.json"):
         data = remote.read_bytes(filename)
         if data is not None:

@@ -1,16 +1,28 @@
-"""The only code that writes results: one Parquet file per case, a manifest, provenance.
+"""The only code that writes results: one Parquet file per batch of cases, a manifest, provenance.
 
 Layout under the chosen results folder:
 
-    <out>/<study name>/cases/case-0000.parquet   time series, units in field metadata
+    <out>/<study name>/cases/batch-000000-<token>.parquet   the cases one worker task computed
+                                                 together: their series, a ``case`` column, units
+                                                 in field metadata, every case's key and digest
+                                                 in the footer (``runner.case_batches``)
     <out>/<study name>/cases.parquet             manifest: case, status, error, wall time, parameters, scalars
     <out>/<study name>/provenance.json           study hash, git commit, versions, times
     <out>/<study name>/plots/*.png               figures drawn from the stored results
 
 Every file is written to a temporary name and renamed, so a killed run never leaves a
 half-written file under a final name (``runner.files``). Paths are checked to stay inside the
-folder, and its folders must not be symbolic links. A case file carries a digest of its content,
+folder, and its folders must not be symbolic links. Every case carries a digest of its content,
 checked before the case is reused. A run holds ``<out>/<study>/.cjoint.lock`` while it writes.
+
+Everything that addresses a case goes through this class (``read_case``, ``case_meta``,
+``stored_cases``, ``verified_metas``): it finds the case's current copy from the files' footers.
+A case recomputed into a new batch supersedes its old copy; ``settle`` (run by the parent at the
+end of every run and before one starts) rewrites or removes the files holding superseded copies,
+so a settled folder holds each case once and ``pyarrow.dataset.dataset(<study>/cases)`` reads the
+whole study in one call. Until then (a run killed with -9) the footers' generations say which copy
+is current. Folders of the previous layout (``cases/case-0000.parquet``) are read as they are; a
+run into one recomputes their cases into batch files (and says so).
 """
 
 from __future__ import annotations
@@ -25,11 +37,13 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from .case_batches import (BATCH_GLOB, CASE_COLUMN, LEGACY_GLOB, CaseOutput, Copy, batch_name, batch_table,
+                           case_is_intact, case_table, footer_copies, is_case_file, slice_case)
 from .paths import RESERVED_NAMES, reserved_name_problem
 from .files import (TMP_MARK, FolderLock, StoreError, atomic_write, atomic_write_bytes,
                     remove_stale_temporaries, table_digest)
 
-__all__ = ["META_KEY", "RESERVED_NAMES", "TMP_MARK", "StoreError", "StoredStudy", "StudyStore", "atomic_write",
+__all__ = ["CaseOutput", "META_KEY", "RESERVED_NAMES", "TMP_MARK", "StoreError", "StoredStudy", "StudyStore", "atomic_write",
            "atomic_write_bytes", "reserved_name_problem"]
 
 META_KEY = b"cjoint"
@@ -87,8 +101,10 @@ class StudyStore:
         self.dir = _inside(self.root, self.root / self.name)
 
     # -- paths ----------------------------------------------------------------------------
-    def case_path(self, index: int) -> Path:
-        return self._join("cases", f"case-{index:04d}.parquet")
+    def case_file(self, index: int) -> Path | None:
+        """The file holding the current copy of a case (a batch file, or an old-layout case file), or None."""
+        copy = self.copy_of(index)
+        return None if copy is None else self._join("cases", copy.file)
 
     @property
     def manifest_path(self) -> Path:
@@ -128,9 +144,22 @@ class StudyStore:
     def _remove(self, path: Path) -> None:
         path.unlink(missing_ok=True)
 
-    def case_files(self) -> list[Path]:
-        """The stored case files, in order of their names."""
-        return sorted(self._join("cases").glob("case-*.parquet"))
+    def _list(self, pattern: str) -> list[Path]:
+        return sorted(self._join("cases").glob(pattern))
+
+    def _read_tables(self, paths: list[Path]) -> list[pa.Table | Exception]:
+        """Whole files, each read or its error (the object store fetches them concurrently)."""
+        out: list[pa.Table | Exception] = []
+        for path in paths:
+            try:
+                out.append(self._read_table(path))
+            except Exception as exc:  # noqa: BLE001 - absent or damaged: the caller decides
+                out.append(exc)
+        return out
+
+    def data_files(self) -> list[Path]:
+        """The stored results files of the cases (batch files, then old-layout case files), by name."""
+        return [p for p in self._list(BATCH_GLOB) + self._list(LEGACY_GLOB) if is_case_file(_basename(p))]
 
     def check_layout(self) -> None:
         """Refuse a reserved study name and symbolic links where the study's files go (before anything is written)."""
@@ -157,71 +186,228 @@ class StudyStore:
         (self.dir / "cases").mkdir(parents=True, exist_ok=True)
         self.plots_dir.mkdir(exist_ok=True)
         self.remove_dead_temporaries()
+        self.settle()  # a run killed before it settled left superseded copies
 
     def remove_dead_temporaries(self) -> int:
         """Remove the temporary files of processes that are gone (e.g. this run's stopped workers)."""
         return sum(remove_stale_temporaries(f) for f in (self.dir, self.dir / "cases", self.plots_dir))
 
     # -- cases ----------------------------------------------------------------------------
+    def case_index(self, refresh: bool = False) -> dict[int, list[Copy]]:
+        """case -> its copies, the current one first (``Copy.precedence``), from the files' footers only.
+
+        Cached on this object (its own writes refresh it); ``refresh`` re-reads the folder, which
+        other processes (workers) write into. A file whose footer cannot be read is left out (its
+        cases are absent: run again) and listed in ``unreadable``."""
+        if refresh or self._index is None:
+            files = self.data_files()
+            index: dict[int, list[Copy]] = {}
+            self.unreadable = []
+            for path, footer in zip(files, self._footers(files)):
+                copies = footer_copies(_basename(path), footer) if footer is not None else []
+                if not copies:
+                    self.unreadable.append(_basename(path))
+                for case, copy in copies:
+                    index.setdefault(case, []).append(copy)
+            for copies in index.values():
+                copies.sort(key=lambda c: c.precedence, reverse=True)
+            self._index = index
+        return self._index
+
+    def _footers(self, paths: list[Path]) -> list[dict[str, Any] | None]:
+        out: list[dict[str, Any] | None] = []
+        try:
+            schemas: list[Any] = self._read_schemas(paths)
+        except Exception:  # noqa: BLE001 - one unreadable file: read them one by one
+            schemas = []
+            for path in paths:
+                try:
+                    schemas.append(self._read_schema(path))
+                except Exception as exc:  # noqa: BLE001
+                    schemas.append(exc)
+        for schema in schemas:
+            try:
+                out.append(json.loads((schema.metadata or {})[META_KEY]))
+            except Exception:  # noqa: BLE001 - damaged footer, foreign file
+                out.append(None)
+        return out
+
+    _index = None  # the case index, cached (not a dataclass field: no annotation)
+    unreadable = ()  # names of case files whose footer could not be read (at the last ``case_index``)
+
+    def copy_of(self, index: int) -> Copy | None:
+        """The current copy of a case, or None."""
+        copies = self.case_index().get(int(index))
+        return copies[0] if copies else None
+
+    def stored_cases(self) -> list[int]:
+        """The cases that have a stored copy, in order."""
+        return sorted(self.case_index())
+
+    def legacy_files(self) -> list[Path]:
+        """Case files of the previous layout (one file per case) in this study folder."""
+        return [p for p in self._list(LEGACY_GLOB) if is_case_file(_basename(p))]
+
+    def next_generation(self) -> int:
+        """One above every generation in the folder: the generation of a new run's batches."""
+        gens = [c.generation for copies in self.case_index(refresh=True).values() for c in copies]
+        return max(gens, default=0) + 1
+
+    def write_batch(self, outputs: list[CaseOutput], generation: int | None = None, settle: bool = False) -> str:
+        """Write cases computed together as one batch file (atomically); returns its name.
+
+        ``settle``: also remove the cases' older copies at once (single-process use; a run's
+        parent settles all its batches at its end, since workers must not rewrite each other's files)."""
+        if not outputs:
+            raise ValueError("a batch needs at least one case")
+        generation = self.next_generation() if generation is None else generation
+        table = batch_table(outputs, [case_table(o) for o in outputs], generation, META_KEY)
+        name = batch_name(min(o.index for o in outputs))
+        self._write_table(table, self._join("cases", name))
+        self._index = None
+        if settle:
+            self.settle({o.index: name for o in outputs})
+        return name
+
     def write_case(self, index: int, time: np.ndarray | None, columns: dict[str, np.ndarray],
                    units: dict[str, str], meta: dict[str, Any]) -> Path:
-        """Write a case's columns; ``time`` first when the case is a time series (None otherwise).
-
-        The metadata gets the digest of the columns (``DIGEST_KEY``), checked before reuse."""
+        """Write one case as a one-case batch (``time`` first when it is a time series, None otherwise),
+        superseding any older copy of it."""
         cols = dict(columns) if time is None else {"time": time, **columns}
         units = dict(units) if time is None else {"time": "s", **units}
-        path = self.case_path(index)
-        table = _column_table(cols, units, {})
-        meta = {**meta, DIGEST_KEY: table_digest(table)}
-        table = table.replace_schema_metadata({META_KEY: json.dumps(meta, default=str).encode()})
-        self._write_table(table, path)
-        return path
+        name = self.write_batch([CaseOutput(index, cols, units, meta)], settle=True)
+        return self._join("cases", name)
 
     def has_case(self, index: int) -> bool:
-        return self._exists(self.case_path(index))
+        return self.copy_of(index) is not None
+
+    def has_file(self, name: str) -> bool:
+        return is_case_file(name) and self._exists(self._join("cases", name))
 
     def remove_case(self, index: int) -> None:
-        """Remove a case's file (its case failed this time: an older result must not pass for this run's)."""
-        self._remove(self.case_path(index))
+        """Remove every copy of a case (its case failed: an older result must not pass for this run's)."""
+        self.settle({int(index): None})
 
     def case_meta(self, index: int) -> dict[str, Any] | None:
-        """The metadata of a stored case, or None when there is no readable file (reads the footer only)."""
-        path = self.case_path(index)
-        if not self._exists(path):
-            return None
-        try:
-            raw = self._read_schema(path).metadata or {}
-            return json.loads(raw[META_KEY])
-        except Exception:  # unreadable or foreign file: treat as absent, it will be rewritten
-            return None
+        """The metadata of a case's current copy (key, digest, scalars...), or None (footers only)."""
+        copy = self.copy_of(index)
+        return None if copy is None else copy.meta
 
     def verified_case_meta(self, index: int, key: str | None = None) -> dict[str, Any] | None:
         """The metadata of a stored case whose content matches its digest (and whose key is ``key``,
-        when given), or None: a damaged, truncated or unverifiable file is run again, never reused."""
-        meta = self.case_meta(index)
-        if not meta or (key is not None and meta.get("key") != key) or not meta.get(DIGEST_KEY):
-            return None
-        try:
-            table = self._read_table(self.case_path(index))
-        except Exception:  # damaged pages: run again
-            return None
-        return meta if table_digest(table) == meta[DIGEST_KEY] else None
+        when given), or None: a damaged, truncated or unverifiable copy is run again, never reused."""
+        return self.verified_metas({int(index): key}, legacy=True).get(int(index))
 
-    def verified_metas(self, keys: dict[int, str]) -> dict[int, dict[str, Any]]:
-        """``verified_case_meta`` of many cases (case -> key): the metadata of those that can be reused."""
-        return {index: meta for index, key in keys.items() if (meta := self.verified_case_meta(index, key))}
+    def verified_metas(self, keys: dict[int, str | None], legacy: bool = False) -> dict[int, dict[str, Any]]:
+        """The cases that can be reused (case -> key; None: any key): per case the metadata of its newest
+        copy with that key whose content matches its digest, with ``stored_in`` naming the file.
+
+        The keys are matched in the footers; then each file holding a candidate is read once and
+        its candidates' contents checked. Old-layout files are candidates only with ``legacy`` (a run
+        recomputes them into batches: ``execute``)."""
+        index = self.case_index(refresh=True)
+        wanted: dict[int, list[Copy]] = {}
+        for case, key in keys.items():
+            wanted[case] = [c for c in index.get(int(case), []) if (key is None or c.meta.get("key") == key)
+                            and c.meta.get(DIGEST_KEY) and (legacy or c.rows is not None)]
+        files = sorted({c.file for copies in wanted.values() for c in copies})
+        tables = dict(zip(files, self._read_tables([self._join("cases", f) for f in files])))
+        found = {}
+        for case, copies in wanted.items():
+            for copy in copies:
+                table = tables[copy.file]
+                if isinstance(table, pa.Table) and case_is_intact(table, copy, DIGEST_KEY):
+                    found[case] = {**copy.meta, "stored_in": copy.file}
+                    break
+        return found
+
+    def case_table(self, index: int, verify: bool = False) -> pa.Table:
+        """A case's current copy as its own table: units in the field metadata, its metadata (key,
+        scalars...) as the schema metadata; with ``verify`` a copy not matching its digest raises
+        ``StoreError`` (old-layout files written before digests were recorded are read as they are)."""
+        return next(self.case_tables([int(index)], verify))[1]
+
+    def case_tables(self, indices: Iterable[int], verify: bool = False) -> Iterable[tuple[int, pa.Table]]:
+        """(case, table) of each case, each file read once for a run of its cases (cases in order share files)."""
+        held: tuple[str, pa.Table] | None = None
+        for index in indices:
+            copy = self.copy_of(index)
+            if copy is None:
+                raise FileNotFoundError(f"{self.location}: case {index} has no stored copy")
+            path = self._join("cases", copy.file)
+            if held is None or held[0] != copy.file:
+                held = (copy.file, self._read_table(path))
+            table = held[1]
+            if verify and copy.meta.get(DIGEST_KEY) and not case_is_intact(table, copy, DIGEST_KEY):
+                raise StoreError(f"{path}: case {index}'s content does not match its recorded checksum "
+                                 "(the file is damaged)")
+            part = slice_case(table, copy)
+            yield index, part.replace_schema_metadata({META_KEY: json.dumps(copy.meta, default=str).encode()})
+
+    def read_cases(self, indices: Iterable[int], verify: bool = False
+                   ) -> Iterable[tuple[int, pd.DataFrame, dict[str, str]]]:
+        """(case, columns, units) of the given cases, each batch file read once for its cases in a row."""
+        for index, table in self.case_tables(indices, verify):
+            yield index, table.to_pandas(), _all_units(table.schema)
 
     def read_case(self, index: int, verify: bool = False) -> tuple[pd.DataFrame, dict[str, str]]:
-        """A case's columns and units; with ``verify``, a file whose content does not match its recorded
-        digest raises ``StoreError`` (files written before digests were recorded are read as they are)."""
-        path = self.case_path(index)
+        """A case's columns and units (see ``case_table`` for ``verify``)."""
+        _, frame, units = next(iter(self.read_cases([int(index)], verify)))
+        return frame, units
+
+    def case_dataset(self):
+        """Every stored case as one ``pyarrow.dataset`` (one call reads the whole study; a settled
+        folder of the batch layout holds each case once, in files whose ``case`` column says whose)."""
+        import pyarrow.dataset as ds
+
+        return ds.dataset([str(p) for p in self.data_files()], format="parquet")
+
+    def settle(self, decisions: dict[int, str | None] | None = None) -> int:
+        """Leave each case in one file: ``decisions`` says, for the cases a run decided, which file holds
+        the current copy (None: no copy, the case failed); other cases keep their copy of highest
+        precedence. Files holding superseded copies are rewritten without them (atomically) or, when
+        nothing current is left in them, removed; unreadable case files are removed. Returns the files
+        changed. Crash-safe: until a file is rewritten, the precedence of its copies says they are old."""
+        decisions = decisions or {}
+        index = self.case_index(refresh=True)
+        keep: dict[str, set[int]] = {}
+        holds: dict[str, dict[int, Copy]] = {}
+        for case, copies in index.items():
+            current = decisions[case] if case in decisions else copies[0].file
+            for copy in copies:
+                holds.setdefault(copy.file, {})[case] = copy
+                if copy.file == current:
+                    keep.setdefault(copy.file, set()).add(case)
+        changed = 0
+        for name in self.unreadable:
+            self._remove(self._join("cases", name))
+            changed += 1
+        for name, cases in holds.items():
+            kept = keep.get(name, set())
+            if kept == set(cases):
+                continue
+            changed += 1
+            if not kept:
+                self._remove(self._join("cases", name))
+            else:
+                self._rewrite_without(name, {c: cases[c] for c in sorted(kept)})
+        self._index = None
+        return changed
+
+    def _rewrite_without(self, name: str, kept: dict[int, Copy]) -> None:
+        """Rewrite a batch file with only the ``kept`` cases (their rows and metadata as they are)."""
+        path = self._join("cases", name)
         table = self._read_table(path)
-        if verify:
-            digest = json.loads((table.schema.metadata or {}).get(META_KEY, b"{}")).get(DIGEST_KEY)
-            if digest and table_digest(table) != digest:
-                raise StoreError(f"{path}: the content does not match its recorded checksum (the file is damaged)")
-        units = {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in table.schema}
-        return table.to_pandas(), units
+        footer = json.loads(table.schema.metadata[META_KEY])
+        parts, cases, start = [], {}, 0
+        for case, copy in kept.items():
+            first, rows = copy.rows  # type: ignore[misc]
+            parts.append(table.slice(first, rows))
+            cases[str(case)] = {**copy.meta, "rows": [start, rows]}
+            start += rows
+        out = pa.concat_tables(parts).replace_schema_metadata(
+            {META_KEY: json.dumps({**footer, "cases": cases}, default=str).encode()})
+        self._write_table(out, path)
 
     # -- manifest and provenance ----------------------------------------------------------
     def write_manifest(self, records: list[dict[str, Any]], units: dict[str, str], meta: dict[str, Any],
@@ -264,9 +450,10 @@ class StudyStore:
         The case files of one study share their columns' units (each case file also keeps them in
         its own field metadata, which stays the authority)."""
         cases: dict[str, str] = {}
-        for schema in self._read_schemas(self.case_files()):
+        for schema in self._read_schemas(self.data_files()):
             for name, unit in _field_units(schema).items():
-                cases.setdefault(name, unit)
+                if name != CASE_COLUMN:
+                    cases.setdefault(name, unit)
         return {"manifest": _field_units(self._read_schema(self.manifest_path)), "cases": cases}
 
     def write_json(self, filename: str, data: dict[str, Any]) -> Path:
@@ -288,19 +475,31 @@ class StudyStore:
     def plot_path(self, filename: str) -> Path:
         return _inside(self.dir, self.plots_dir / filename)
 
-    # -- appended: cases written by the client for workers that cannot see the folder -----
-    def write_case_bytes(self, index: int, data: bytes) -> Path:
-        """Store a case file a worker made elsewhere (Dask return mode), byte for byte, atomically.
+    # -- appended: batches written by the client for workers that cannot see the folder -----
+    def write_batch_bytes(self, name: str, data: bytes) -> Path:
+        """Store a batch file a worker made elsewhere (Dask return mode), byte for byte, atomically.
 
-        The bytes must be a readable case file of this store's format: a truncated or foreign
-        transfer is refused instead of being stored under a final name."""
-        path = self.case_path(index)
+        The bytes must be a readable batch file of this store's format under a batch file's name: a
+        truncated or foreign transfer is refused instead of being stored under a final name."""
+        from .case_batches import BATCH_NAME
+
+        if not BATCH_NAME.match(name):
+            raise StoreError(f"{name!r} is not a batch file's name")
         try:
-            pq.ParquetFile(pa.BufferReader(data)).schema_arrow.metadata[META_KEY]
+            footer = json.loads(pq.ParquetFile(pa.BufferReader(data)).schema_arrow.metadata[META_KEY])
+            if not footer_copies(name, footer):
+                raise ValueError("the footer names no case")
         except Exception as exc:
-            raise StoreError(f"case {index}: the returned bytes are not a case file ({type(exc).__name__}: {exc})") from None
+            raise StoreError(f"{name}: the returned bytes are not a batch file ({type(exc).__name__}: {exc})") from None
+        path = self._join("cases", name)
         self._write_bytes(path, data)
+        self._index = None
         return path
+
+    def read_file_bytes(self, name: str) -> bytes:
+        """A case data file's bytes (for return mode and the object store's local copy)."""
+        path = self._join("cases", name)
+        return Path(path).read_bytes()
 
 
 @dataclass
@@ -321,11 +520,11 @@ class StoredStudy:
 
     def read_cases(self, rows: Iterable[dict[str, Any]]
                    ) -> Iterable[tuple[dict[str, Any], pd.DataFrame, dict[str, str]]]:
-        """(row, frame, units) of the given manifest rows whose case file is there, read one at a time."""
-        for row in rows:
-            if self.store.has_case(int(row["case"])):
-                frame, units = self.store.read_case(int(row["case"]))
-                yield row, frame, units
+        """(row, frame, units) of the given manifest rows whose case is stored (a batch file read once
+        for its cases in a row)."""
+        rows = [r for r in rows if self.store.has_case(int(r["case"]))]
+        for row, (_, frame, units) in zip(rows, self.store.read_cases(int(r["case"]) for r in rows)):
+            yield row, frame, units
 
     def ok_cases(self) -> Iterable[tuple[dict[str, Any], pd.DataFrame, dict[str, str]]]:
         """Every successful case with its file: reads them all (figures take a sample, ``plotting.common``)."""
@@ -336,6 +535,15 @@ class StoredStudy:
         if not swept:
             return self.meta.get("study", "case")
         return ", ".join(f"{k.split('.')[-1]}={_short(row.get(k))}" for k in swept)
+
+
+def _basename(path: Path | str) -> str:
+    return str(path).replace("\\", "/").rsplit("/", 1)[-1]
+
+
+def _all_units(schema: pa.Schema) -> dict[str, str]:
+    """column -> unit ("" for none) of every column, as ``read_case`` gives them."""
+    return {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in schema}
 
 
 def _field_units(schema: pa.Schema) -> dict[str, str]:

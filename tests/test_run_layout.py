@@ -8,10 +8,13 @@ import sys
 
 import numpy as np
 import pandas as pd
+import pyarrow.dataset as ds
 import pyarrow.parquet as pq
 import pytest
 
+from cjoint import load_case
 from runner.cli import main
+from runner.store import StudyStore
 
 STUDY = """\
 name: layout
@@ -41,10 +44,10 @@ def test_layout_units_manifest_and_provenance(write_study, tmp_path):
     out = tmp_path / "res"
     assert run([write_study(STUDY), "--out", out]) == 0
     folder = out / "layout"
-    case = folder / "cases" / "case-0000.parquet"
+    [case] = (folder / "cases").glob("batch-*.parquet")  # one case: a one-case batch
     frame = pd.read_parquet(case)
-    assert list(frame.columns[:3]) == ["time", "theta", "omega"]
-    assert frame["time"].iloc[-1] == pytest.approx(5.0)
+    assert list(frame.columns[:3]) == ["time", "theta", "omega"] and frame.columns[-1] == "case"
+    assert frame["time"].iloc[-1] == pytest.approx(5.0) and set(frame["case"]) == {0}
     schema = pq.read_schema(case)
     assert schema.field("time").metadata[b"unit"] == b"s"
     assert schema.field("theta").metadata[b"unit"] == b"rad"
@@ -70,7 +73,11 @@ def test_grid_sweep_with_unit_range(write_study, tmp_path):
     assert len(manifest) == 6
     assert sorted(set(manifest["model.damping"])) == [0.0, 0.2]
     assert sorted(set(manifest["model.torque.y"])) == pytest.approx([0.0, 0.5, 1.0])
-    assert len(list((out / "layout" / "cases").glob("case-*.parquet"))) == 6
+    assert StudyStore(out, "layout").stored_cases() == list(range(6))
+    files = list((out / "layout" / "cases").glob("batch-*.parquet"))  # a file per batch (guided chunks: 2+1+1+1+1)
+    assert 1 <= len(files) < 6 and not list((out / "layout" / "cases").glob("case-*.parquet"))
+    whole = ds.dataset(out / "layout" / "cases").to_table()  # the whole study in one call
+    assert sorted(set(whole.column("case").to_pylist())) == list(range(6))
 
 
 def test_zip_sweep_and_set_override(write_study, tmp_path):
@@ -80,26 +87,33 @@ def test_zip_sweep_and_set_override(write_study, tmp_path):
     manifest = pd.read_parquet(out / "layout" / "cases.parquet")
     assert manifest[["model.damping", "initial.theta"]].values.tolist() == [[0.1, 0.1], [0.2, 0.3]]
     assert set(manifest["model.inertia"]) == {2.0}
-    assert pd.read_parquet(out / "layout" / "cases" / "case-0000.parquet")["time"].iloc[-1] == pytest.approx(2.0)
+    assert load_case(out / "layout", 0)["time"].iloc[-1] == pytest.approx(2.0)
 
 
 def test_rerun_reuses_matching_cases_and_reruns_changed_ones(write_study, tmp_path, capsys):
     out = tmp_path / "res"
     path = write_study(SWEEP)
     assert run([path, "--out", out]) == 0
-    before = {p.name: p.stat().st_mtime_ns for p in (out / "layout" / "cases").glob("*.parquet")}
+    store = StudyStore(out, "layout")
+    before = {c: (store.case_meta(c)["digest"], load_case(out / "layout", c)) for c in range(6)}
     capsys.readouterr()
     assert run([path, "--out", out]) == 0
     assert "6 reused" in capsys.readouterr().out
     path.write_text(SWEEP.replace("[0.0, 0.2]", "[0.0, 0.3]"))
     assert run([path, "--out", out]) == 0
     assert "3 reused" in capsys.readouterr().out
-    after = {p.name: p.stat().st_mtime_ns for p in (out / "layout" / "cases").glob("*.parquet")}
     manifest = pd.read_parquet(out / "layout" / "cases.parquet")
     unchanged = manifest.loc[manifest["model.damping"] == 0.0, "case"]
-    for c in unchanged:
-        name = f"case-{int(c):04d}.parquet"
-        assert after[name] == before[name]
+    assert len(unchanged) == 3
+    store = StudyStore(out, "layout")
+    for c in unchanged:  # reused: the same content, still in the first run's batch (rewritten without the others)
+        assert store.case_meta(int(c))["digest"] == before[int(c)][0]
+        pd.testing.assert_frame_equal(load_case(out / "layout", int(c)), before[int(c)][1])
+    whole = ds.dataset(out / "layout" / "cases").to_table().to_pandas()  # each case once, the new ones current
+    assert whole.groupby("case").size().tolist() == [len(before[0][1])] * 6
+    changed = manifest.loc[manifest["model.damping"] == 0.3, "case"]
+    for c in changed:
+        assert not load_case(out / "layout", int(c)).equals(before[int(c)][1])
     assert run([path, "--out", out, "--force"]) == 0
     assert "reused" not in capsys.readouterr().out
 
@@ -121,8 +135,8 @@ def test_parallel_workers_give_identical_results(write_study, tmp_path):
     assert main(["run", str(path), "--out", str(tmp_path / "serial"), "-q", "--workers", "1"]) == 0
     assert main(["run", str(path), "--out", str(tmp_path / "pool"), "-q", "--workers", "2"]) == 0
     for case in range(6):
-        a = pd.read_parquet(tmp_path / "serial" / "layout" / "cases" / f"case-{case:04d}.parquet")
-        b = pd.read_parquet(tmp_path / "pool" / "layout" / "cases" / f"case-{case:04d}.parquet")
+        a = load_case(tmp_path / "serial" / "layout", case)
+        b = load_case(tmp_path / "pool" / "layout", case)
         pd.testing.assert_frame_equal(a, b)
 
 

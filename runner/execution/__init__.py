@@ -8,12 +8,15 @@
   studies share one local pool);
 - ``faults``: fault injection for the executors' tests.
 
-``execute`` skips a case whose file exists with a matching key and runs the rest.
+``execute`` skips a case whose stored copy has a matching key and an intact content, runs the
+rest (each batch of cases written as one file) and settles the folder: each case in one file.
 """
 
 from __future__ import annotations
 
 import os
+import sys
+from dataclasses import replace
 from typing import Callable, Iterator
 
 from ..locations import is_url
@@ -42,13 +45,22 @@ def execute(tasks: list[CaseTask], store: StudyStore, opts: RunOptions,
             on_record: Callable[[CaseRecord], None] | None = None) -> Outcome:
     """Run what is not cached; KeyboardInterrupt marks the outcome interrupted (files stay whole).
 
-    A case is reused when its file has the task's key and its content matches the digest
-    recorded in it (``StudyStore.verified_case_meta``). A case that fails loses any older file
-    of it, so no result of an earlier run passes for this run's. Interrupted, the executor
-    stops its workers and the temporary files of the stopped processes are removed."""
+    A case is reused when a stored copy has the task's key and its content matches the digest
+    recorded for it (``StudyStore.verified_metas``, footers first). The cases run are written in
+    batch files of a new generation; at the end the folder is settled (``StudyStore.settle``): a
+    case run again loses its older copy, a case that fails loses every copy (no result of an
+    earlier run passes for this run's), nothing else is touched. Interrupted, the executor stops
+    its workers and the temporary files of the stopped processes are removed. Cases stored in
+    the previous layout (one file per case) are not reused: they are recomputed into batches."""
     outcome = Outcome()
     todo = []
+    legacy = len(store.legacy_files())
+    if legacy:
+        print(f"{store.name}: {legacy} case file(s) of the previous layout (one file per case) in "
+              f"{store.location}: their cases are recomputed into batch files", file=sys.stderr, flush=True)
     reusable = {} if opts.force else store.verified_metas({t.index: t.key for t in tasks})
+    generation = store.next_generation()
+    tasks = [replace(t, generation=generation) for t in tasks]
     for task in tasks:
         cached = reused_record(task, reusable.get(task.index))
         if cached:
@@ -74,8 +86,6 @@ def execute(tasks: list[CaseTask], store: StudyStore, opts: RunOptions,
     records = EXECUTORS[opts.executor](chunks, opts, on_mode)
     try:
         for record in records:
-            if not record.ok:
-                store.remove_case(record.case)
             outcome.records.append(record)
             outcome.ran += 1
             if on_record:
@@ -86,6 +96,7 @@ def execute(tasks: list[CaseTask], store: StudyStore, opts: RunOptions,
         close = getattr(records, "close", None)
         if close is not None:
             close()  # stops the executor's workers if the loop ended early
-    # workers stopped mid-write (Ctrl-C, or the pool's other workers killed after one crashed) leave temporaries
-    store.remove_dead_temporaries()
+        # workers stopped mid-write (Ctrl-C, or the pool's other workers killed after one crashed) leave temporaries
+        store.remove_dead_temporaries()
+        store.settle({r.case: (r.file if r.ok and r.file else None) for r in outcome.records})
     return outcome

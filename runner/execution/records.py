@@ -31,6 +31,7 @@ class CaseRecord:
     backend: str = _column("")  # the backend the case ran on (--backend wins over the study's simulation.backend)
     scalars: dict[str, Any] = field(default_factory=dict)
     scalar_units: dict[str, str] = field(default_factory=dict)
+    file: str = ""  # the batch file (in the study's cases/) holding this case's copy; "" for none
 
     @property
     def ok(self) -> bool:

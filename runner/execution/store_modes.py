@@ -1,16 +1,16 @@
-"""Where a Dask worker's case files go: into the shared results folder, or back to the client.
+"""Where a Dask worker's batch files go: into the shared results folder, or back to the client.
 
 Three store modes, chosen per run:
 
 - ``shared``: the workers see the client's results folder (one machine, NFS, a cluster
-  file system) and write each case's file there themselves, as the local executor does;
+  file system) and write each batch's file there themselves, as the local executor does;
 - ``return``: they do not (Kubernetes pods, cloud VMs, an HPC allocation without the
-  client's disk): a worker writes a chunk's case files into a scratch folder of its own,
+  client's disk): a worker writes a chunk's batch files into a scratch folder of its own,
   returns their bytes with the records as the chunk's one result, and the client writes
-  the bytes under their final names. The bytes are the very file a shared-mode worker
+  the bytes under their final names. The bytes are the very files a shared-mode worker
   would have written, so both modes store identical files;
-- ``url``: ``--out`` is an object store URL (``s3://``...): the workers write each case
-  there themselves, with their own credentials (``runner.object_store``).
+- ``url``: ``--out`` is an object store URL (``s3://``...): the workers write each batch
+  there themselves (one PUT), with their own credentials (``runner.object_store``).
 
 ``auto`` (the default) decides by probing rather than guessing: the client writes a
 token file with a random content into the results folder (a token object under the URL)
@@ -39,10 +39,10 @@ PROBE_PREFIX = ".cjoint-probe-"
 
 @dataclass
 class ReturnedChunk:
-    """A chunk's outcome in return mode: its records and, per case that produced one, its file's bytes."""
+    """A chunk's outcome in return mode: its records and its batch files' bytes by name."""
 
     records: list[CaseRecord]
-    files: dict[int, bytes] = field(default_factory=dict)
+    files: dict[str, bytes] = field(default_factory=dict)
 
 
 def run_chunk_returning(tasks: list[CaseTask]) -> ReturnedChunk:
@@ -56,29 +56,31 @@ def run_chunk_returning(tasks: list[CaseTask]) -> ReturnedChunk:
         local = [replace(t, root=str(scratch)) for t in tasks]
         StudyStore(scratch, tasks[0].study).prepare()
         records = run_chunk(local)
-        files = {}
-        for task, record in zip(local, records):
-            path = StudyStore(scratch, task.study).case_path(task.index)
-            if record.ok and path.exists():
-                files[task.index] = path.read_bytes()
+        store = StudyStore(scratch, tasks[0].study)
+        files = {r.file: store.read_file_bytes(r.file) for r in records if r.ok and r.file and store.has_file(r.file)}
         return ReturnedChunk(records, files)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
 
 
 def store_returned(chunk: ReturnedChunk, tasks: list[CaseTask]) -> list[CaseRecord]:
-    """Write a returned chunk's files into the client's results folder; returns its records.
+    """Write a returned chunk's batch files into the client's results folder; returns its records.
 
     A record that says ok but came without its file (it cannot happen unless a worker
-    misbehaves) is turned into a failure rather than a manifest row without a file."""
-    by_index = {t.index: t for t in tasks}
+    misbehaves), or whose file the client refuses (truncated in transit), is turned into a
+    failure rather than a manifest row without a file."""
+    store = open_store(tasks[0].root, tasks[0].study)
+    refused: dict[str, str] = {}
+    for name, data in chunk.files.items():
+        try:
+            store.write_batch_bytes(name, data)
+        except Exception as exc:  # noqa: BLE001 - this batch's cases fail, the others are stored
+            refused[name] = str(exc)
     for record in chunk.records:
-        task = by_index[record.case]
-        data = chunk.files.get(record.case)
-        if data is not None:
-            open_store(task.root, task.study).write_case_bytes(record.case, data)
-        elif record.ok:
-            record.status, record.error = "failed", "the worker returned no case file"
+        if record.ok and (record.file not in chunk.files or record.file in refused):
+            record.status = "failed"
+            record.error = refused.get(record.file, "the worker returned no batch file for this case")
+            record.file = ""
     return chunk.records
 
 
@@ -134,15 +136,16 @@ def choose_mode(client, root: str, requested: str) -> tuple[str, str]:
 
 
 def check_shared(records: list[CaseRecord], tasks: list[CaseTask]) -> list[CaseRecord]:
-    """Shared mode, on the client: an ok record whose file the client does not see is a failure.
+    """Shared mode, on the client: an ok record whose batch file the client does not see is a failure.
 
     The probe covers the workers connected at the start; a worker that joined later and
     writes into a folder of its own at the same path must not leave a manifest row that
     claims a file the client has not got."""
-    by_index = {t.index: t for t in tasks}
+    store = open_store(tasks[0].root, tasks[0].study)
+    seen: dict[str, bool] = {}
     for record in records:
-        task = by_index[record.case]
-        if record.ok and not open_store(task.root, task.study).has_case(record.case):
+        if record.ok and not seen.setdefault(record.file, bool(record.file) and store.has_file(record.file)):
             record.status = "failed"
-            record.error = "the worker wrote the case file where this process cannot see it (use --store-mode return)"
+            record.error = "the worker wrote the batch file where this process cannot see it (use --store-mode return)"
+            record.file = ""
     return records

@@ -30,6 +30,7 @@ class CaseTask:
     key: str
     backend: str | None = None
     fault: str | None = None  # test-only fault injection, read from CJOINT_FAULT_INJECT by the parent
+    generation: int = 1  # of the batch files this run writes (``runner.case_batches``: newer copies win)
 
 
 @dataclass

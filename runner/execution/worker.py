@@ -1,4 +1,4 @@
-"""What runs inside a worker: a chunk of one study's cases, batch by batch, each case's file written.
+"""What runs inside a worker: a chunk of one study's cases, batch by batch, each batch's file written.
 
 A failing case is data, not a crash of the sweep: it comes back as a ``CaseRecord`` with
 status "failed" and the error text. The parent collects the records and writes the manifest.
@@ -11,7 +11,7 @@ import traceback
 from typing import Any, Iterator
 
 from ..backends.base import CaseTimeout, DivergenceError, time_limit
-from ..store import open_store
+from ..store import CaseOutput, open_store
 from .faults import inject_fault
 from .records import CaseRecord
 from .tasks import CaseTask
@@ -25,7 +25,7 @@ def run_task(task: CaseTask) -> CaseRecord:
 
 
 def run_chunk(tasks: list[CaseTask]) -> list[CaseRecord]:
-    """Run a chunk of one study's cases, batch by batch, each batch's files written before the next.
+    """Run a chunk of one study's cases, batch by batch, each batch's file written before the next.
 
     The chunk is the unit of scheduling (large, so the scheduler handles few tasks); the batch
     is the unit of computing (small, so a worker's memory and cache footprint stay bounded):
@@ -42,7 +42,7 @@ def run_chunk(tasks: list[CaseTask]) -> list[CaseRecord]:
 
 
 def run_batches(tasks: list[CaseTask]) -> Iterator[list[CaseRecord]]:
-    """A chunk's records, batch by batch, each list as soon as its batch's files are written."""
+    """A chunk's records, batch by batch, each list as soon as its batch's file is written."""
     for start in range(0, len(tasks), BATCH):
         yield _run_batch(tasks[start:start + BATCH])
 
@@ -57,10 +57,14 @@ def report_batches(queue: Any) -> None:
 
 
 def _run_batch(tasks: list[CaseTask]) -> list[CaseRecord]:
-    """Run cases of one study together (a batchable kind advances them as one batch).
+    """Run cases of one study together (a batchable kind advances them as one batch) and write
+    them as one batch file; a failure is attributed to its case (the others are still written)."""
+    done = _compute_batch(tasks)
+    _write_batch(tasks, done)
+    return [record for record, _ in done]
 
-    Each case still gets its own file and record; a failure is attributed to its case.
-    """
+
+def _compute_batch(tasks: list[CaseTask]) -> list[tuple[CaseRecord, CaseOutput | None]]:
     from ..kinds import get_kind
 
     start = time.perf_counter()
@@ -76,10 +80,25 @@ def _run_batch(tasks: list[CaseTask]) -> list[CaseRecord]:
             results = kind.run_batch(cases, tasks[0].backend) if len(cases) > 1 else [_run_one(kind, cases[0], tasks[0])]
     except Exception as exc:
         if len(tasks) > 1:  # attribute the failure: run each case on its own
-            return [_run_batch([t])[0] for t in tasks]
+            return [_compute_batch([t])[0] for t in tasks]
         results = [exc]
     per_case = (time.perf_counter() - start) / len(tasks)
     return [_finish(task, result, per_case) for task, result in zip(tasks, results)]
+
+
+def _write_batch(tasks: list[CaseTask], done: list[tuple[CaseRecord, CaseOutput | None]]) -> None:
+    """Write the batch's successful cases as one file; if that fails, each of them fails with the reason."""
+    ok = [(record, output) for record, output in done if output is not None]
+    if not ok:
+        return
+    try:
+        name = open_store(tasks[0].root, tasks[0].study).write_batch([o for _, o in ok], tasks[0].generation)
+    except Exception as exc:  # a full disk, a store that refuses the write: the cases failed, the sweep goes on
+        for record, _ in ok:
+            _fail(record, exc)
+        return
+    for record, _ in ok:
+        record.file = name
 
 
 def _run_one(kind, case, task: CaseTask):
@@ -89,27 +108,32 @@ def _run_one(kind, case, task: CaseTask):
         return exc
 
 
-def _finish(task: CaseTask, result: Any, wall: float) -> CaseRecord:
-    """Write a case's file and make its record (or record its failure)."""
+def _finish(task: CaseTask, result: Any, wall: float) -> tuple[CaseRecord, CaseOutput | None]:
+    """A case's record and the columns to store (None when it failed)."""
     record = CaseRecord(task.index, key=task.key, wall_time_s=wall, backend=ran_on(task))
     try:
         if isinstance(result, Exception):
             raise result
-        store = open_store(task.root, task.study)
         meta = {"case": task.index, "key": task.key, "study": task.study, "kind": task.kind,
                 "scalars": result.scalars, "scalar_units": result.scalar_units}
         traj = result.trajectory
-        if traj is not None:
-            store.write_case(task.index, traj.time, traj.columns, traj.units, meta)
-        else:
-            store.write_case(task.index, None, {}, {}, meta)
+        columns, units = ({}, {}) if traj is None else ({"time": traj.time, **traj.columns}, {"time": "s", **traj.units})
+        output = CaseOutput(task.index, columns, units, meta)
+        from ..case_batches import case_table
+
+        case_table(output)  # a column Arrow cannot store fails this case, not its batch
         record.scalars, record.scalar_units = result.scalars, result.scalar_units
+        return record, output
     except Exception as exc:  # a failing case is data, not a crash of the sweep
-        record.status = "failed"
-        record.error = f"{type(exc).__name__}: {exc}"
-        if not _is_expected(exc):
-            record.error += "\n" + "".join(traceback.format_exception(exc, limit=4))
-    return record
+        _fail(record, exc)
+        return record, None
+
+
+def _fail(record: CaseRecord, exc: Exception) -> None:
+    record.status = "failed"
+    record.error = f"{type(exc).__name__}: {exc}"
+    if not _is_expected(exc):
+        record.error += "\n" + "".join(traceback.format_exception(exc, limit=4))
 
 
 def _is_expected(exc: Exception) -> bool:
@@ -119,12 +143,13 @@ def _is_expected(exc: Exception) -> bool:
 
 
 def reused_record(task: CaseTask, meta: dict[str, Any] | None) -> CaseRecord | None:
-    """The record of a case reused, not run, from its stored file's verified metadata
+    """The record of a case reused, not run, from its stored copy's verified metadata
     (``StudyStore.verified_metas``: this task's key, an intact content), or None."""
     if not meta:
         return None
     return CaseRecord(task.index, key=task.key, wall_time_s=0.0, cached=True, backend=ran_on(task),
-                      scalars=meta.get("scalars", {}), scalar_units=meta.get("scalar_units", {}))
+                      scalars=meta.get("scalars", {}), scalar_units=meta.get("scalar_units", {}),
+                      file=meta.get("stored_in", ""))
 
 
 def failed_record(task: CaseTask, reason: str) -> CaseRecord:

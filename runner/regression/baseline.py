@@ -1,6 +1,7 @@
 """Accepting results into the baseline (results/baseline/), which ``cjoint diff`` and CI compare against.
 
-The baseline holds manifests, case files, provenance and verdicts of studies that are
+The baseline holds manifests, case data files (batch files, or one file per case in folders of
+the previous layout), provenance and verdicts of studies that are
 small and fast enough to re-run in CI (``update_baseline``), and ``studies.txt`` listing
 their study files, which ``.ci/run`` re-runs. Case files are kept at full resolution: a
 downsampled baseline would need interpolation tolerances that hide real changes.
@@ -38,10 +39,10 @@ def folder_bytes(folder: Path) -> int:
 
 
 def _baseline_files(folder: Path) -> list[Path]:
-    """What the baseline keeps of a study: the manifest, the case files, the provenance and the verdicts
-    (no plots, no HTML)."""
+    """What the baseline keeps of a study: the manifest, the case data files, the provenance and the
+    verdicts (no plots, no HTML)."""
     files = [folder / "cases.parquet", folder / "provenance.json", folder / VERDICTS_NAME]
-    return [f for f in files if f.exists()] + sorted((folder / "cases").glob("case-*.parquet"))
+    return [f for f in files if f.exists()] + [Path(p) for p in StudyStore(folder.parent, folder.name).data_files()]
 
 
 def update_baseline(results: Path, entries: list[BaselineEntry], baseline: Path = BASELINE_DIR) -> list[str]:

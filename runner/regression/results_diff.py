@@ -277,19 +277,21 @@ def diff_study(result_dir: Path, baseline_dir: Path, tolerances: DiffTolerances 
     out.manifest = compare_frames(m_ours, m_theirs, x=None, tolerances=frames,
                                   ignore=_ignored(m_ours, m_theirs), result_units=units_ours,
                                   baseline_units=u_theirs)
+    stored_ours, stored_theirs = set(_stored(ours)), set(_stored(theirs))
+    both = []
     for case in sorted(int(c) for c in cases_theirs):
-        base_file, our_file = theirs.case_path(case), ours.case_path(case)
-        if not base_file.exists():
-            if our_file.exists():
-                out.case_problems[case] = "a case file exists now but not in the baseline"
+        if case not in stored_theirs:
+            if case in stored_ours:
+                out.case_problems[case] = "a case is stored now but not in the baseline"
             continue
-        if not our_file.exists():
-            out.case_problems[case] = "the case file is missing in the results"
+        if case not in stored_ours:
+            out.case_problems[case] = "the case is not stored in the results"
             continue
-        try:
-            (f_ours, cu_ours), (f_theirs, cu_theirs) = _read_case(ours, case), _read_case(theirs, case)
-        except StoreError as exc:
-            out.case_problems[case] = str(exc)
+        both.append(case)
+    # each side read in case order, a batch file once for its cases (either side may be of the old layout)
+    for (case, f_ours, cu_ours), (_, f_theirs, cu_theirs) in zip(_read_cases(ours, both), _read_cases(theirs, both)):
+        if isinstance(f_ours, StoreError) or isinstance(f_theirs, StoreError):
+            out.case_problems[case] = str(f_ours if isinstance(f_ours, StoreError) else f_theirs)
             continue
         f_theirs, cu_theirs = align_names(f_ours, f_theirs, cu_theirs)
         out.cases[case] = compare_frames(f_ours, f_theirs, x="time", tolerances=frames,
@@ -316,15 +318,25 @@ def _read_manifest(store: StudyStore) -> tuple[pd.DataFrame, dict, dict[str, str
         raise StoreError(f"cannot read the manifest {store.manifest_path}: {type(exc).__name__}: {exc}") from exc
 
 
-def _read_case(store: StudyStore, case: int) -> tuple[pd.DataFrame, dict[str, str]]:
-    """A case file, its content checked against its recorded digest; unreadable or damaged: ``StoreError``
-    naming the file (the diff cannot compare it: exit 2, not a regression)."""
-    try:
-        return store.read_case(case, verify=True)
-    except StoreError:
-        raise
-    except UNREADABLE as exc:
-        raise StoreError(f"cannot read the case file {store.case_path(case)}: {type(exc).__name__}: {exc}") from exc
+def _stored(store: StudyStore) -> list[int]:
+    """The cases a study folder stores (footers only); an unreadable footer leaves its cases out."""
+    return store.stored_cases() if store.dir.is_dir() else []
+
+
+def _read_cases(store: StudyStore, cases: list[int]):
+    """(case, frame, units) per case, its content checked against its recorded digest; an unreadable or
+    damaged case gives a ``StoreError`` naming its file in place of the frame (the diff cannot compare
+    it: exit 2, not a regression)."""
+    reader = iter(store.read_cases(cases, verify=True))
+    for position, case in enumerate(cases):
+        try:
+            yield next(reader)
+        except StoreError as exc:
+            yield case, exc, {}
+            reader = iter(store.read_cases(cases[position + 1:], verify=True))
+        except UNREADABLE as exc:
+            yield case, StoreError(f"cannot read case {case} in {store.case_file(case)}: {type(exc).__name__}: {exc}"), {}
+            reader = iter(store.read_cases(cases[position + 1:], verify=True))
 
 
 def diff_verdicts(result_dir: Path, baseline_dir: Path) -> list[VerdictComparison]:

@@ -1,0 +1,144 @@
+"""The batch file: the cases one worker computed together, in one Parquet file (issue 14).
+
+A batch file ``cases/batch-<first case>-<token>.parquet`` holds its cases' columns one case
+after the other, with a ``case`` column saying whose each row is. Its footer (the schema
+metadata under ``META_KEY``) says, per case, everything resume and the readers need without
+reading the data: the case key, the digest of the case's own columns (``table_digest`` of its
+rows, ``case`` left out), its columns, its rows (first row, count), its scalars. Units are in
+the field metadata, as in every results file.
+
+The older layout, one file per case (``cases/case-0000.parquet``, the case's metadata as the
+footer), is still read: ``Copy`` describes a case's copy in either layout.
+
+Precedence: a run writes its batches with a ``generation`` one above every generation already
+in the folder (an old-layout file is generation 0), so when a case has copies in several files
+(a run killed before it tidied up), the copy of the highest generation is the current one;
+ties (the same run retrying a case after a worker crash) go to the later file name.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import secrets
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+import pyarrow as pa
+
+from .files import table_digest
+
+LAYOUT = "batch-1"  # the footer's "layout" value of a batch file
+CASE_COLUMN = "case"
+BATCH_GLOB = "batch-*.parquet"
+LEGACY_GLOB = "case-*.parquet"  # the previous layout: one file per case
+BATCH_NAME = re.compile(r"^batch-\d{6,}-[0-9a-f]{8}\.parquet$")
+LEGACY_NAME = re.compile(r"^case-(\d{4,})\.parquet$")
+
+
+@dataclass
+class CaseOutput:
+    """One case's stored columns (``time`` first for a time series) and its metadata (key, scalars...)."""
+
+    index: int
+    columns: dict[str, np.ndarray]
+    units: dict[str, str]
+    meta: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class Copy:
+    """Where one copy of a case is: its file (a name in ``cases/``), the file's generation, the case's
+    metadata (footer) and its rows in the file (``rows`` None: an old-layout file, the whole file)."""
+
+    file: str
+    generation: int
+    meta: dict[str, Any]
+    rows: tuple[int, int] | None = None
+
+    @property
+    def precedence(self) -> tuple[int, str]:
+        return (self.generation, self.file)
+
+
+def batch_name(first_case: int) -> str:
+    """A new batch file's name: sorted by its first case, unique by a random token."""
+    return f"batch-{first_case:06d}-{secrets.token_hex(4)}.parquet"
+
+
+def is_case_file(name: str) -> bool:
+    """Whether ``name`` (in ``cases/``) is a results file of either layout."""
+    return bool(BATCH_NAME.match(name) or LEGACY_NAME.match(name))
+
+
+def _case_table(columns: dict[str, np.ndarray], units: dict[str, str]) -> pa.Table:
+    fields, arrays = [], []
+    for name, values in columns.items():
+        if name == CASE_COLUMN:
+            raise ValueError(f"a case may not store a column named {CASE_COLUMN!r} (the batch file's own)")
+        arr = pa.array(np.asarray(values))
+        unit = units.get(name)
+        fields.append(pa.field(name, arr.type, metadata={b"unit": unit.encode()} if unit else None))
+        arrays.append(arr)
+    return pa.Table.from_arrays(arrays, schema=pa.schema(fields))
+
+
+def case_table(output: CaseOutput) -> pa.Table:
+    """A case's columns as a table, with its ``case`` column (raises for columns Arrow cannot store)."""
+    table = _case_table(output.columns, output.units)
+    return table.append_column(CASE_COLUMN, pa.array(np.full(table.num_rows, output.index, np.int64)))
+
+
+def batch_table(outputs: Sequence[CaseOutput], tables: Sequence[pa.Table], generation: int,
+                meta_key: bytes) -> pa.Table:
+    """The batch file's table: the cases' tables one after the other (in case order), every case's
+    key, digest, columns and rows in the footer. The digests are taken of the batch's own slices,
+    so they are what a reader of the file recomputes."""
+    order = sorted(range(len(outputs)), key=lambda k: outputs[k].index)
+    table = pa.concat_tables([tables[k] for k in order], promote_options="default")
+    cases, start = {}, 0
+    for k in order:
+        out, rows = outputs[k], tables[k].num_rows
+        names = [c for c in tables[k].column_names if c != CASE_COLUMN]
+        part = table.slice(start, rows).select(names)
+        cases[str(out.index)] = {**out.meta, "case": out.index, "columns": names, "rows": [start, rows],
+                                 "digest": table_digest(part)}
+        start += rows
+    footer = {"layout": LAYOUT, "generation": generation, "cases": cases}
+    return table.replace_schema_metadata({meta_key: json.dumps(footer, default=str).encode()})
+
+
+def footer_copies(name: str, footer: dict[str, Any]) -> list[tuple[int, Copy]]:
+    """(case, Copy) of every case a file's footer names (either layout); [] for a foreign footer."""
+    if footer.get("layout") == LAYOUT:
+        gen = int(footer.get("generation", 0))
+        return [(int(i), Copy(name, gen, meta, tuple(meta["rows"]))) for i, meta in footer.get("cases", {}).items()]
+    match = LEGACY_NAME.match(name)
+    return [(int(match.group(1)), Copy(name, 0, footer))] if match else []
+
+
+def slice_case(table: pa.Table, copy: Copy) -> pa.Table:
+    """A case's own table out of its file's table: its rows and columns, units in the field metadata,
+    its metadata as the schema metadata (as the old one-file-per-case layout had it)."""
+    if copy.rows is None:
+        return table
+    start, rows = copy.rows
+    names = [c for c in copy.meta.get("columns", []) if c in table.column_names]
+    return table.slice(start, rows).select(names).replace_schema_metadata(None)
+
+
+def case_is_intact(table: pa.Table, copy: Copy, digest_key: str) -> bool:
+    """Whether a case's slice matches its recorded digest (and, in a batch file, its rows are its own)."""
+    try:
+        part = slice_case(table, copy)
+        if copy.rows is not None:
+            start, rows = copy.rows
+            owner = table.column(CASE_COLUMN).slice(start, rows).to_numpy()
+            if len(owner) != rows or (rows and not (owner == int(copy.meta["case"])).all()):
+                return False
+            if part.column_names != list(copy.meta.get("columns", [])):
+                return False
+        return bool(copy.meta.get(digest_key)) and table_digest(part) == copy.meta[digest_key]
+    except Exception:  # noqa: BLE001 - damaged in any way: not intact
+        return False
