@@ -19,6 +19,7 @@ import pandas as pd
 import pytest
 from scipy.integrate import trapezoid
 
+from cjoint import load_case
 from runner.analysis.cable_fit import THESIS_CASES
 from runner.reference.claims_file import REFERENCE_DIR, load_claims
 from runner.cli import main
@@ -39,7 +40,7 @@ def run_study(write_study, tmp_path, text: str, name: str) -> tuple[pd.DataFrame
 
 
 def case_frame(folder: Path, index: int = 0) -> pd.DataFrame:
-    return pd.read_parquet(folder / "cases" / f"case-{index:04d}.parquet")
+    return load_case(folder, index)
 
 
 # --------------------------------------------------------------------------- actuator_power

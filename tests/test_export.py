@@ -10,6 +10,7 @@ import pandas as pd
 import pytest
 from results_support import run_tiny
 
+from cjoint import load_case
 from runner.commands import export
 from runner.store import StoreError
 
@@ -46,7 +47,7 @@ def test_csv_headers_carry_units_and_values_round_trip(study):
     case = _header(out / "cases" / "case-0001.csv")
     assert case[:3] == ["time [s]", "theta [rad]", "omega [rad/s]"]
     assert "energy [J]" in case and "joint_torque [N*m]" in case
-    stored = pd.read_parquet(study / "cases" / "case-0001.parquet")
+    stored = load_case(study, 1)
     back = pd.read_csv(out / "cases" / "case-0001.csv")
     assert list(back.columns) == [f"{c} [{u}]" for c, u in zip(stored.columns, _units(out, "cases", stored.columns))]
     for name, header in zip(stored.columns, back.columns):
@@ -69,7 +70,7 @@ def test_json_records_with_units_beside(study, tmp_path):
     assert records[1]["initial.theta"] == 0.2
     assert records[0]["simulation.step"] is None  # a null, not "None" or NaN
     frame = pd.read_json(out / "cases" / "case-0000.json", orient="records")
-    stored = pd.read_parquet(study / "cases" / "case-0000.parquet")
+    stored = load_case(study, 0)
     assert list(frame.columns) == list(stored.columns)
     pd.testing.assert_series_equal(frame["theta"], stored["theta"], check_exact=False, rtol=1e-15)
     units = json.loads((out / "units.json").read_text())

@@ -9,9 +9,13 @@ import sys
 import time
 
 import pandas as pd
+import pyarrow.dataset as ds
 import pytest
 
+from cjoint import load_case
 from runner.cli import main
+from runner.files import TMP_MARK
+from runner.store import StudyStore
 
 SWEEP = """\
 name: faults
@@ -52,8 +56,7 @@ def test_a_crashing_worker_fails_only_its_case(write_study, tmp_path, monkeypatc
     m = manifest(out / "faults")
     assert m.loc[3, "status"] == "failed" and "worker process died" in m.loc[3, "error"]
     assert m.loc[[0, 1, 4], "status"].tolist() == ["ok"] * 3
-    assert sorted(p.name for p in (out / "faults" / "cases").iterdir()) == [
-        "case-0000.parquet", "case-0001.parquet", "case-0004.parquet"]
+    assert StudyStore(out, "faults").stored_cases() == [0, 1, 4]
 
 
 def test_time_limit_fails_the_case(write_study, tmp_path):
@@ -80,12 +83,16 @@ def test_sigkill_then_resume_equals_an_uninterrupted_run(write_study, tmp_path):
                              "--workers", "2"], start_new_session=True, env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     cases = killed / "faults" / "cases"
+
+    def stored() -> list[int]:  # the cases of every whole batch file (footers only)
+        return StudyStore(killed, "faults").stored_cases() if cases.is_dir() else []
+
     deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and len(list(cases.glob("case-*.parquet"))) < 3:
+    while time.monotonic() < deadline and len(stored()) < 3:
         time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
-    done_before = len(list(cases.glob("case-*.parquet")))
+    done_before = len(stored())
     assert 3 <= done_before < 16, "the kill must land part-way through the sweep"
     assert main(["run", str(path), "--out", str(killed), "-q", "--workers", "2"]) == 0
     clean = tmp_path / "clean"
@@ -94,10 +101,11 @@ def test_sigkill_then_resume_equals_an_uninterrupted_run(write_study, tmp_path):
     assert sorted(a.index) == list(range(16))
     assert int(a["cached"].sum()) == done_before
     pd.testing.assert_frame_equal(a.drop(columns=list(TIMING)), b.drop(columns=list(TIMING)))
-    assert sorted(p.name for p in cases.iterdir()) == [f"case-{i:04d}.parquet" for i in range(16)]
+    assert stored() == list(range(16)) and not list(cases.glob(f".*{TMP_MARK}*"))
+    whole = ds.dataset(cases).to_table().to_pandas()  # settled: each case once, in one call
+    assert sorted(whole["case"].unique()) == list(range(16)) and len(whole) == len(ds.dataset(clean / "faults" / "cases").to_table())
     for i in range(16):
-        pd.testing.assert_frame_equal(pd.read_parquet(cases / f"case-{i:04d}.parquet"),
-                                      pd.read_parquet(clean / "faults" / "cases" / f"case-{i:04d}.parquet"))
+        pd.testing.assert_frame_equal(load_case(killed / "faults", i), load_case(clean / "faults", i))
 
 
 def test_local_and_dask_executors_give_identical_manifests(write_study, tmp_path):
@@ -134,8 +142,7 @@ def test_a_batched_case_is_the_same_in_any_chunk(write_study, tmp_path):
 
     assert len(chunked(list(range(6)), 1, True)) < len(chunked(list(range(6)), 2, True))
     for i in range(6):
-        name = f"batched/cases/case-{i:04d}.parquet"
-        pd.testing.assert_frame_equal(pd.read_parquet(tmp_path / "1" / name), pd.read_parquet(tmp_path / "2" / name))
+        pd.testing.assert_frame_equal(load_case(tmp_path / "1" / "batched", i), load_case(tmp_path / "2" / "batched", i))
     a, b = manifest(tmp_path / "1" / "batched"), manifest(tmp_path / "2" / "batched")
     pd.testing.assert_frame_equal(a.drop(columns=list(TIMING)), b.drop(columns=list(TIMING)))
 

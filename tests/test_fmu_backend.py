@@ -15,6 +15,8 @@ from pathlib import Path
 import fmpy
 import numpy as np
 import pyarrow.parquet as pq
+
+from cjoint import load_case
 import pytest
 
 from fmu_src.model import Gravity, Harmonic, PolynomialTorque, SeriesElastic
@@ -38,7 +40,7 @@ def _cjoint(*args: str, cache: Path) -> subprocess.CompletedProcess:
 
 
 def _theta(out: Path, study: str, case: int = 0) -> np.ndarray:
-    return pq.read_table(out / study / "cases" / f"case-{case:04d}.parquet").column("theta").to_numpy()
+    return load_case(out / study, case)["theta"].to_numpy()
 
 
 SWEEP_STUDY = """\
@@ -196,10 +198,10 @@ def test_base_excitation_study_runs_through_the_fmu_backend_as_natively(fmu_run,
     kind = get_kind(study.kind)
     for index, case in enumerate(study.cases):
         ref = kind.run_case(kind.Study.model_validate(case), "native").trajectory
-        got = pq.read_table(tmp_path / study.name / "cases" / f"case-{index:04d}.parquet")
+        got = load_case(tmp_path / study.name, index)
         assert np.max(np.abs(ref["theta"])) > 0.5  # the plate carries the pendulum through a large angle
         for column in ("theta", "theta_rel"):
-            np.testing.assert_allclose(got.column(column).to_numpy(), ref[column], rtol=0, atol=1e-7)
+            np.testing.assert_allclose(got[column].to_numpy(), ref[column], rtol=0, atol=1e-7)
 
 
 def test_manifest_records_the_backend_each_case_ran_on(fmu_run):

@@ -16,6 +16,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from cjoint import load_case
 from fmu_src.model import Gravity, Harmonic, PendulumJoint, PolynomialTorque
 from fmu_support import built_fmus
 from runner.analysis.basins import basin_map
@@ -284,7 +285,7 @@ def test_backend_comparison_reports_the_largest_difference_per_quantity(fmus, wr
         entry = fmus_used[backend]
         assert (entry["file"], entry["fmi_version"], entry["cases"]) == (name, "2.0", [0])
         assert entry["sha256"] == _sha256_of_backend_fmu(kind) and entry["model_identifier"]
-    table = pd.read_parquet(out / "same" / "cases" / "case-0000.parquet")
+    table = load_case(out / "same", 0)
     assert set(table["backend"]) == {"native", "fmu", "fmu_py"}
     coarse = pd.read_parquet(out / "coarse" / "cases.parquet").iloc[0]
     assert coarse["status"] == "ok", coarse["error"]

@@ -12,6 +12,8 @@ import pytest
 from scipy.optimize import brentq, fsolve
 
 from duffing_reference import closed_orbit, first_harmonic, half_peak_to_peak, period_map
+from cjoint import load_case
+from runner.store import StudyStore
 from runner.cli import main
 from results_support import BASINS
 
@@ -55,8 +57,7 @@ def _run(write_study, tmp_path, text, name):
     folder = tmp_path / "out" / name
     manifest = pd.read_parquet(folder / "cases.parquet")
     assert (manifest["status"] == "ok").all(), manifest["error"].tolist()
-    for case in manifest["case"]:
-        assert (folder / "cases" / f"case-{case:04d}.parquet").exists()
+    assert StudyStore(folder.parent, folder.name).stored_cases() == sorted(manifest["case"])
     assert list((folder / "plots").glob("*.png")), "no plot written"
     return folder, manifest
 
@@ -72,7 +73,7 @@ def test_forced_response_writes_series_and_classified_scalars(write_study, tmp_p
     assert (m["lyapunov_method"] == "floquet").all()
     np.testing.assert_allclose(m["lyapunov_exponent"], -0.5, atol=1e-5)
     assert (m["settled_at_period"] < 30).all() and m["transient_sufficient"].all()
-    series = pd.read_parquet(folder / "cases" / "case-0000.parquet")
+    series = load_case(folder, 0)
     assert {"time", "theta", "omega", "strobe", "steady"} <= set(series.columns)
     assert np.all(np.diff(series["time"]) > 0)
     assert series["strobe"].sum() == 30 + 33 + 1 and series["steady"].sum() == 33 * 64 + 1
@@ -114,7 +115,7 @@ def exact_fold(p: np.ndarray, w: float) -> float:
 def fsweep(tmp_path_factory):
     base = tmp_path_factory.mktemp("fsweep")
     folder, m = _run(lambda text, name: (base / name).write_text(text) and base / name, base, SWEEP, "fsweep")
-    table = pd.read_parquet(folder / "cases" / "case-0000.parquet")
+    table = load_case(folder, 0)
     frequency = table["forcing_frequency"] if "forcing_frequency" in table else table["omega"]
     return m.iloc[0], table, frequency, folder
 
@@ -196,7 +197,7 @@ def well_doubling() -> float:
 
 def test_amplitude_sweep_finds_the_period_doubling(write_study, tmp_path):
     folder, m = _run(write_study, tmp_path, AMPLITUDE, "asweep")
-    table = pd.read_parquet(folder / "cases" / "case-0000.parquet")
+    table = load_case(folder, 0)
     up = table[table["direction"] == "up"].groupby("forcing_amplitude")["period"].first()
     # the exact equation's doubling (0.2655; Guckenheimer & Holmes' cascade): period 1 on the grid below it,
     # period 2 on the first grid amplitudes above it (the next doubling comes only near 0.28-0.29)
@@ -213,7 +214,7 @@ def test_basin_map_separates_the_two_wells(write_study, tmp_path):
     folder, m = _run(write_study, tmp_path, BASINS, "basins")
     row = m.iloc[0]
     assert row["attractors"] == 2 and list(row["attractor_periods"]) == [1, 1]
-    table = pd.read_parquet(folder / "cases" / "case-0000.parquet")
+    table = load_case(folder, 0)
     shares = [float(np.mean(table["label"] == k)) for k in (0, 1)]  # counted from the labelled grid
     assert list(row["attractor_shares"]) == pytest.approx(shares, rel=1e-15) and sum(shares) == pytest.approx(1.0)
     assert row["largest_basin_share"] == max(shares)

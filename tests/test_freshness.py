@@ -105,7 +105,7 @@ def test_a_claims_change_rejudges_but_does_not_redraw_the_kinds_figures(study):
 def test_changed_case_data_redraws(study):
     out, reference, folder = study
     before = _stamps(folder)
-    case = folder / "cases" / "case-0000.parquet"
+    [case] = (folder / "cases").glob("batch-*.parquet")
     table = pq.read_table(case)
     meta = dict(table.schema.metadata)
     meta[b"note"] = b"rewritten"  # any change of the file's bytes counts

@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 from scipy.special import ellipk
 
+from cjoint import load_case
 from fmu_src.model import CableTorque, Gravity, PendulumJoint, PolynomialTorque
 from runner.analysis import hbm, mhbm
 from runner.cli import main
@@ -177,7 +178,7 @@ sweep:
     out = tmp_path / "results"
     assert main(["run", str(study), str(backbone), "--out", str(out), "-q", "--workers", "1"]) == 0
     assert (out / "bb" / "plots" / "backbone.png").stat().st_size > 10_000
-    table = pd.read_parquet(out / "bb" / "cases" / "case-0000.parquet")
+    table = load_case(out / "bb", 0)
     assert list(table.columns[:3]) == ["peak", "amplitude_hbm", "first_harmonic_hbm"] and len(table) == 12
     manifest = pd.read_parquet(out / "bistable" / "cases.parquet").set_index("start")
     assert (out / "bistable" / "plots" / "hbm_vs_time.png").stat().st_size > 10_000

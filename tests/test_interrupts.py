@@ -10,6 +10,7 @@ handler (a Ctrl-C there prints Python's own traceback).
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -25,7 +26,7 @@ import pytest
 from runner.cli import main
 from runner.execution import VOLATILE_COLUMNS
 from runner.files import TMP_MARK
-from runner.store import StudyStore
+from runner.store import META_KEY, StudyStore
 
 STUDY = """\
 name: ctrlc
@@ -54,8 +55,16 @@ def _launch(path: Path, out: Path, workers: int, log: Path) -> subprocess.Popen:
                                 stdout=subprocess.DEVNULL, stderr=err)
 
 
-def _tables(folder: Path) -> dict[str, object]:
-    return {p.name: pq.read_table(p) for p in sorted((folder / "cases").glob("case-*.parquet"))}
+def _tables(folder: Path) -> dict[int, object]:
+    """Each stored case's table with its units and its metadata less where it sits in its batch file
+    (a resumed run cuts other batches than a clean one)."""
+    store = StudyStore(folder.parent, folder.name)
+    out = {}
+    for case in store.stored_cases():
+        table = store.case_table(case)
+        meta = {k: v for k, v in json.loads(table.schema.metadata[META_KEY]).items() if k != "rows"}
+        out[case] = table.replace_schema_metadata({META_KEY: json.dumps(meta, sort_keys=True).encode()})
+    return out
 
 
 def _manifest(folder: Path) -> pd.DataFrame:

@@ -69,7 +69,7 @@ def test_a_pool_hands_back_each_batch_as_it_finishes(tmp_path, monkeypatch):
         batch1 = [arrived[first + i] for i in range(BATCH)]
         batch2 = [arrived[first + i] for i in range(BATCH, per_chunk)]
         assert max(batch1) < min(batch2) - 0.5 * SLEEP_S  # the first batch was delivered before the slow one ran
-    assert all(store.case_path(i).exists() for i in arrived)
+    assert all(store.case_file(i) is not None for i in arrived)
 
 
 def test_a_captured_run_counts_the_first_batch_while_the_second_runs(tmp_path, monkeypatch):

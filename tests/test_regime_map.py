@@ -31,6 +31,7 @@ import pytest
 
 pytest.importorskip("numba")
 
+from cjoint import load_case
 from runner.cli import main
 from runner.kinds import get_kind
 from runner.study import StudyError, load_study, load_study_text
@@ -136,7 +137,7 @@ def test_cli_run_writes_the_table_manifest_and_figure(tmp_path):
     study.write_text(MAP.replace("lyapunov_periods: 40", "lyapunov_periods: 20"))
     assert main(["run", str(study), "--out", str(tmp_path / "out"), "-q"]) == 0
     folder = tmp_path / "out" / "rmap"
-    table = pd.read_parquet(folder / "cases" / "case-0000.parquet")
+    table = load_case(folder, 0)
     assert len(table) == 2 * 2 * 2
     assert {"forcing.amplitude", "forcing.frequency", "period", "lyapunov_exponent", "chaotic", "amplitude"} <= set(
         table.columns)

@@ -34,7 +34,7 @@ def study(tmp_path_factory) -> Path:
 
 
 def _files(study: Path) -> list[Path]:
-    return [study / "cases.parquet", *sorted((study / "cases").glob("case-*.parquet"))]
+    return [study / "cases.parquet", *sorted((study / "cases").glob("*.parquet"))]
 
 
 def _same(a, b, name: str) -> None:
@@ -83,8 +83,8 @@ def test_duckdb_reads_every_column_and_recomputes_a_scalar(study):
     manifest = str(study / "cases.parquet")
     for case in (0, 1):
         (stated,) = con.execute('SELECT theta_max_abs FROM read_parquet(?) WHERE "case" = ?', [manifest, case]).fetchone()
-        (computed,) = con.execute("SELECT max(abs(theta)) FROM read_parquet(?)",
-                                  [str(study / "cases" / f"case-{case:04d}.parquet")]).fetchone()
+        (computed,) = con.execute('SELECT max(abs(theta)) FROM read_parquet(?) WHERE "case" = ?',
+                                  [str(study / "cases" / "*.parquet"), case]).fetchone()
         assert computed == pytest.approx(stated, rel=1e-12)
     (inertia,) = con.execute('SELECT DISTINCT "model.inertia" FROM read_parquet(?)', [manifest]).fetchone()
     assert inertia == 1.0
@@ -175,7 +175,7 @@ def test_the_committed_baseline_has_the_new_encodings():
 
 
 def _case_schemas(manifest: Path) -> list[pa.Schema]:
-    return [pq.read_schema(p) for p in sorted((manifest.parent / "cases").glob("case-*.parquet"))]
+    return [pq.read_schema(p) for p in sorted((manifest.parent / "cases").glob("*.parquet"))]
 
 
 def test_omega_means_angular_velocity_in_every_case_file():
@@ -209,7 +209,7 @@ def basins(tmp_path_factory) -> Path:
 
 def test_basin_map_lists_are_list_columns_every_reader_reads(basins):
     """attractor_periods / attractor_shares: list<int64> / list<double>, one item per attractor label."""
-    manifest, case = basins / "cases.parquet", str(basins / "cases" / "case-0000.parquet")
+    manifest, case = basins / "cases.parquet", str(basins / "cases" / "*.parquet")  # one case: one batch
     schema = pq.read_schema(manifest)
     assert schema.field("attractor_periods").type == pa.list_(pa.int64())
     assert schema.field("attractor_shares").type == pa.list_(pa.float64())

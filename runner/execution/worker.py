@@ -117,7 +117,9 @@ def _finish(task: CaseTask, result: Any, wall: float) -> tuple[CaseRecord, CaseO
         meta = {"case": task.index, "key": task.key, "study": task.study, "kind": task.kind,
                 "scalars": result.scalars, "scalar_units": result.scalar_units}
         traj = result.trajectory
-        columns, units = ({}, {}) if traj is None else ({"time": traj.time, **traj.columns}, {"time": "s", **traj.units})
+        columns, units = ({}, {}) if traj is None else (dict(traj.columns), dict(traj.units))
+        if traj is not None and traj.time is not None:  # a time series: time first
+            columns, units = {"time": traj.time, **columns}, {"time": "s", **units}
         output = CaseOutput(task.index, columns, units, meta)
         from ..case_batches import case_table
 
