@@ -59,17 +59,24 @@ def flip_bytes(path: Path, count: int, seed: int = 0) -> None:
     path.write_bytes(bytes(data))
 
 
+def good_digest(table) -> str:
+    from runner.files import table_digest
+
+    return table_digest(table)
+
+
 def test_a_byte_flipped_case_file_is_rerun_not_reused(write_study, tmp_path):
     path, out = write_study(STUDY), tmp_path / "res"
     assert run(path, out) == 0
     store = StudyStore(out, "store")
-    good = pq.read_table(store.case_path(1))
-    flip_bytes(store.case_path(1), 2000)
+    good = store.case_table(1)
+    flip_bytes(store.case_file(1), 2000)
     assert store.case_meta(1)["key"] == manifest(store.dir).loc[1, "key"]  # the footer still says: reusable
     assert run(path, out) == 0
     m = manifest(store.dir)
     assert m["cached"].tolist() == [True, False, True]
-    assert pq.read_table(store.case_path(1)).equals(good, check_metadata=True)
+    again = StudyStore(out, "store")
+    assert again.case_table(1, verify=True).equals(good) and again.case_meta(1)["digest"] == good_digest(good)
 
 
 def test_a_case_whose_content_differs_from_its_digest_is_rerun(write_study, tmp_path):
@@ -77,16 +84,18 @@ def test_a_case_whose_content_differs_from_its_digest_is_rerun(write_study, tmp_
     path, out = write_study(STUDY), tmp_path / "res"
     assert run(path, out) == 0
     store = StudyStore(out, "store")
-    table = pq.read_table(store.case_path(2))
+    file = store.case_file(2)
+    table = pq.read_table(file)
     theta = table.column("theta").to_numpy().copy()
     theta[100] += 1e-12
     pq.write_table(table.set_column(table.schema.get_field_index("theta"), table.schema.field("theta"), [theta]),
-                   store.case_path(2))
+                   file)
     assert store.case_meta(2)["key"] == manifest(store.dir).loc[2, "key"]
     assert store.verified_case_meta(2) is None and store.verified_case_meta(1) is not None
     assert run(path, out) == 0
     assert manifest(store.dir)["cached"].tolist() == [True, True, False]
-    assert pq.read_table(store.case_path(2)).column("theta").to_numpy()[100] != theta[100]
+    assert StudyStore(out, "store").case_table(2, verify=True).column("theta").to_numpy()[100] != theta[100]
+    assert not file.exists()  # the damaged copy is gone, not merely outranked
 
 
 def test_a_failed_case_loses_its_older_file(write_study, tmp_path, monkeypatch):
@@ -96,7 +105,8 @@ def test_a_failed_case_loses_its_older_file(write_study, tmp_path, monkeypatch):
     assert run(path, out, "--force") == 1
     m = manifest(out / "store")
     assert m.loc[1, "status"] == "failed" and m.loc[[0, 2], "status"].tolist() == ["ok", "ok"]
-    assert sorted(p.name for p in (out / "store" / "cases").iterdir()) == ["case-0000.parquet", "case-0002.parquet"]
+    assert StudyStore(out, "store").stored_cases() == [0, 2]
+    assert len(list((out / "store" / "cases").iterdir())) == 2  # one-case batches here: case 1's file is gone
 
 
 @pytest.mark.parametrize("link", ["cases", "study"])
@@ -155,8 +165,8 @@ def test_two_concurrent_runs_into_one_folder_end_consistent(write_study, tmp_pat
     keep = [c for c in m.columns if c not in VOLATILE_COLUMNS]
     pd.testing.assert_frame_equal(m[keep], manifest(clean / "store")[keep], check_exact=True)
     for i in range(3):
-        name = f"store/cases/case-{i:04d}.parquet"
-        assert pq.read_table(out / name).equals(pq.read_table(clean / name), check_metadata=True)
+        a, b = StudyStore(out, "store"), StudyStore(clean, "store")
+        assert a.case_table(i).equals(b.case_table(i)) and a.case_meta(i)["digest"] == b.case_meta(i)["digest"]
 
 
 def test_temporary_files_of_living_processes_are_left_alone(tmp_path):
@@ -201,8 +211,8 @@ def test_a_full_disk_names_the_path_leaves_no_half_file_and_a_resume_completes(w
         assert "no space left on the device" in text and str(folder) in text
         assert temporaries(disk) == []
         store = StudyStore(out, "store")
-        for case in folder.joinpath("cases").glob("case-*.parquet"):  # every file there is whole
-            assert store.verified_case_meta(int(case.stem.split("-")[1])) is not None
+        for case in store.stored_cases():  # every file there is whole
+            assert store.verified_case_meta(case) is not None
         subprocess.run(["mount", "-o", "remount,size=64m", str(disk)], check=True)
         assert run(path, out) == 0
         clean = tmp_path / "clean"
@@ -248,7 +258,7 @@ def two_runs(write_study, tmp_path):
 def test_diff_cannot_compare_a_damaged_file_and_names_it(two_runs, capsys, side, damage):
     results, baseline = two_runs
     folder = results if side == "results" else baseline
-    target = folder / "store" / ("cases.parquet" if damage == "manifest" else "cases/case-0001.parquet")
+    target = folder / "store" / "cases.parquet" if damage == "manifest" else StudyStore(folder, "store").case_file(1)
     data = target.read_bytes()
     if damage in ("truncated", "manifest"):
         target.write_bytes(data[: len(data) // 2])

@@ -278,6 +278,11 @@ def diff_study(result_dir: Path, baseline_dir: Path, tolerances: DiffTolerances 
                                   ignore=_ignored(m_ours, m_theirs), result_units=units_ours,
                                   baseline_units=u_theirs)
     stored_ours, stored_theirs = set(_stored(ours)), set(_stored(theirs))
+    unreadable = [store._join("cases", name) for store in (ours, theirs) for name in store.unreadable]
+    if unreadable:  # its cases cannot be found, let alone compared
+        out.problem = "; ".join(f"cannot read the case data file {path} (damaged or not a Parquet file)"
+                                for path in unreadable)
+        return out
     both = []
     for case in sorted(int(c) for c in cases_theirs):
         if case not in stored_theirs:
