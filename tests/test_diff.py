@@ -110,7 +110,7 @@ def test_what_cannot_be_compared_exits_2(tmp_path, base, situation, capsys):
         frame["omega_final"] = 0.0
         store.write_manifest(frame.to_dict("records"), store.manifest_units(), store.manifest_meta())
     if situation == "missing case file":
-        StudyStore(res, "demo").case_path(1).unlink()
+        StudyStore(res, "demo").case_file(1).unlink()
     assert diff(res, base) == 2
     assert "CANNOT COMPARE" in capsys.readouterr().out
 
@@ -134,7 +134,9 @@ def test_update_baseline_accepts_small_fast_studies_and_lists_them(tmp_path, mon
     assert "accepted" in messages[0] and "not accepted" in messages[1] and "failed" in messages[2]
     assert sorted(p.name for p in target.iterdir()) == ["demo", "studies.txt"]
     assert not (target / "demo" / "report.html").exists()
-    assert sorted(p.name for p in (target / "demo" / "cases").iterdir()) == ["case-0000.parquet", "case-0001.parquet"]
+    assert StudyStore(target, "demo").stored_cases() == [0, 1]
+    assert sorted(p.name for p in (target / "demo" / "cases").iterdir()) == sorted(
+        p.name for p in (res / "demo" / "cases").iterdir())
     listed = [line for line in (target / "studies.txt").read_text().splitlines() if not line.startswith("#")]
     assert listed == [f"{(tmp_path / 'demo.yaml').resolve()}  # demo"]
     assert diff(res / "demo", target / "demo") == 2  # study folders are not results roots
@@ -170,7 +172,7 @@ def test_run_update_baseline_accepts_a_fresh_run_and_refuses_overrides(tmp_path,
     assert not out.exists() and not target.exists()
     assert main(["run", str(study), "--update-baseline", *common]) == 0
     assert "baseline: tiny accepted" in capsys.readouterr().out
-    assert (target / "tiny" / "cases" / "case-0000.parquet").is_file()
+    assert StudyStore(target, "tiny").stored_cases() == [0]
     assert diff(out, target) == 0
     assert main(["run", str(study), "--set", "model.damping=0.2", "--out", str(tmp_path / "changed"), "-q",
                  "--workers", "1", "--no-report"]) == 0

@@ -90,15 +90,16 @@ def titles(monkeypatch) -> list[str]:
 
 @pytest.fixture
 def reads(monkeypatch) -> list[int]:
-    """The case numbers read through the store (every case-file read of a figure goes through ``read_case``)."""
+    """The case numbers read through the store (every read of a case goes through ``case_tables``)."""
     seen: list[int] = []
-    original = StudyStore.read_case
+    original = StudyStore.case_tables
 
-    def counted(self, index, verify=False):
-        seen.append(index)
-        return original(self, index, verify)
+    def counted(self, indices, verify=False):
+        for index, table in original(self, indices, verify):
+            seen.append(index)
+            yield index, table
 
-    monkeypatch.setattr(StudyStore, "read_case", counted)
+    monkeypatch.setattr(StudyStore, "case_tables", counted)
     return seen
 
 
@@ -139,7 +140,7 @@ def test_per_case_figures_are_capped_and_say_how_many_have_one(forced, reads, ti
     plots = forced.plots_dir
     for old in plots.glob("*.png"):
         old.unlink()
-    shutil.copy(forced.case_path(0), plots / "forced_response_case-0005.png")  # left over: not a drawn case
+    shutil.copy(forced.case_file(0), plots / "forced_response_case-0005.png")  # left over: not a drawn case
     paths = plot_study("forced_response", StoredStudy.open(forced))
     assert sorted(p.name for p in plots.glob("*.png")) == sorted(p.name for p in paths)
     names = sorted(p.name for p in paths if p.name != "forced_response_case-summary.png")
