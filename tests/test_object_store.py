@@ -29,6 +29,8 @@ import pytest
 from runner.cli import main
 from runner.execution import VOLATILE_COLUMNS
 from runner.locations import OutLocationError, out_location
+from runner.object_store import UrlStudyStore
+from runner.store import StudyStore
 
 ROOT = Path(__file__).resolve().parent.parent
 STUDY = """\
@@ -44,7 +46,21 @@ sweep:
   parameters:
     model.torque.y: [0.5, 1.0, 2.0]
 """
-CASES = [f"case-{i:04d}.parquet" for i in range(3)]
+CASES = [0, 1, 2]
+
+
+def batch_bytes(store: StudyStore) -> list[bytes]:
+    """The study's batch files' bytes in the order of their names (the names' tokens are random; the
+    first case in each name is not)."""
+    return [store.read_file_bytes(p.rsplit("/", 1)[-1] if isinstance(p, str) else p.name) for p in store.data_files()]
+
+
+def assert_same_cases(a: StudyStore, b: StudyStore) -> None:
+    """The same cases with the same columns, units and digests (whatever the batch boundaries)."""
+    assert a.stored_cases() == b.stored_cases() == CASES
+    for case in CASES:
+        assert a.case_table(case, verify=True).equals(b.case_table(case, verify=True)), case
+        assert a.case_meta(case)["digest"] == b.case_meta(case)["digest"]
 AWS_ENV = {"AWS_ACCESS_KEY_ID": "testing", "AWS_SECRET_ACCESS_KEY": "testing", "AWS_DEFAULT_REGION": "us-east-1"}
 
 
@@ -98,9 +114,10 @@ def test_an_s3_run_stores_what_a_local_run_does_and_resumes_from_the_bucket(s3, 
     printed = capsys.readouterr().out
     assert f"-> s3://{bucket}/runs/a/s3sweep [ok]" in printed
     local, remote = tmp_path / "local" / "s3sweep", f"{bucket}/runs/a/s3sweep"
-    assert sorted(fs.ls(f"{remote}/cases", detail=False)) == [f"{remote}/cases/{n}" for n in CASES]
-    for name in CASES:  # the Parquet bytes themselves, not only the values
-        assert fs.cat_file(f"{remote}/cases/{name}") == (local / "cases" / name).read_bytes(), name
+    on_s3, here = UrlStudyStore(f"s3://{bucket}/runs/a", "s3sweep"), StudyStore(local.parent, local.name)
+    assert len(fs.ls(f"{remote}/cases", detail=False)) == len(here.data_files())  # one object per batch
+    assert batch_bytes(on_s3) == batch_bytes(here)  # the Parquet bytes themselves (same batches), not only the values
+    assert_same_cases(on_s3, here)
     pd.testing.assert_frame_equal(manifest(fs.cat_file(f"{remote}/cases.parquet")),
                                   manifest((local / "cases.parquet").read_bytes()))
     assert json.loads(fs.cat_file(f"{remote}/units.json")) == json.loads((local / "units.json").read_text())
@@ -111,7 +128,7 @@ def test_an_s3_run_stores_what_a_local_run_does_and_resumes_from_the_bucket(s3, 
     assert not fs.exists(f"{remote}/.cjoint.lock")  # released
     assert not list(Path.cwd().glob("s3:*")), "a URL must never become a local folder"
     copy = tmp_path / "copy" / "s3sweep"  # the local copy: the same files, and the plots and reports
-    assert [(copy / "cases" / n).read_bytes() for n in CASES] == [(local / "cases" / n).read_bytes() for n in CASES]
+    assert batch_bytes(StudyStore(copy.parent, copy.name)) == batch_bytes(here)
     assert (copy / "plots" / "free_vibration.png").stat().st_size > 0
     assert (copy / "report.html").is_file() and (tmp_path / "copy" / "index.html").is_file()
     assert not fs.exists(f"{remote}/plots") and not fs.exists(f"{remote}/report.html")
@@ -127,20 +144,23 @@ def test_a_damaged_object_is_found_by_its_digest_and_run_again(s3, write_study, 
     study = write_study(STUDY)
     out, remote = f"s3://{bucket}/p", f"{bucket}/p/s3sweep"
     assert run(str(study), "--out", out, "--no-report") == 0
-    good = fs.cat_file(f"{remote}/cases/case-0001.parquet")
-    table = pq.read_table(pa.BufferReader(good))
+    store = UrlStudyStore(out, "s3sweep")
+    file = f"{remote}/cases/{store.copy_of(1).file}"
+    good = store.case_table(1)
+    table = pq.read_table(pa.BufferReader(fs.cat_file(file)))
     theta = table.column("theta").to_numpy().copy()
     theta[10] += 1e-9  # one value changed; footer, key and recorded digest intact: only the digest can tell
     damaged = table.set_column(table.schema.get_field_index("theta"), table.schema.field("theta"), pa.array(theta))
     sink = pa.BufferOutputStream()
     pq.write_table(damaged.replace_schema_metadata(table.schema.metadata), sink, compression="zstd")
-    fs.pipe_file(f"{remote}/cases/case-0001.parquet", sink.getvalue().to_pybytes())
+    fs.pipe_file(file, sink.getvalue().to_pybytes())
     capsys.readouterr()
     assert run(str(study), "--out", out, "--no-report") == 0
     assert "3/3 cases ok, 0 failed, 2 reused" in capsys.readouterr().out
     cached = pq.read_table(pa.BufferReader(fs.cat_file(f"{remote}/cases.parquet"))).column("cached").to_pylist()
     assert cached == [True, False, True]
-    assert fs.cat_file(f"{remote}/cases/case-0001.parquet") == good
+    again = UrlStudyStore(out, "s3sweep")
+    assert again.case_table(1, verify=True).equals(good) and not fs.exists(file)  # the damaged object is gone
 
 
 # -- the lock object ---------------------------------------------------------------------------
@@ -280,9 +300,8 @@ def test_a_memory_store_holds_the_local_bytes_and_refuses_worker_processes(write
     assert run(str(study), "--out", str(tmp_path / "local"), "--no-report") == 0
     assert run(str(study), "--out", f"memory://{tmp_path.name}", "--no-report") == 0
     fs = fsspec.filesystem("memory")
-    for name in CASES:
-        assert fs.cat_file(f"/{tmp_path.name}/s3sweep/cases/{name}") == \
-            (tmp_path / "local" / "s3sweep" / "cases" / name).read_bytes()
+    assert batch_bytes(UrlStudyStore(f"memory://{tmp_path.name}", "s3sweep")) == \
+        batch_bytes(StudyStore(tmp_path / "local", "s3sweep"))
     capsys.readouterr()
     assert main(["run", str(study), "--out", "memory://m", "-q", "--workers", "2"]) == 2
     assert "lives in this process only" in capsys.readouterr().err
@@ -309,8 +328,7 @@ def test_worker_processes_write_into_the_bucket_directly(executor, s3, s3_server
                cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     remote = f"{bucket}/w/s3sweep"
-    for name in CASES:
-        assert fs.cat_file(f"{remote}/cases/{name}") == (tmp_path / "local" / "s3sweep" / "cases" / name).read_bytes()
+    assert_same_cases(UrlStudyStore(f"s3://{bucket}/w", "s3sweep"), StudyStore(tmp_path / "local", "s3sweep"))
     store = json.loads(fs.cat_file(f"{remote}/provenance.json"))["store"]
     assert store["mode"] == "url"
     if executor == "dask":
@@ -349,8 +367,8 @@ def test_dask_workers_that_cannot_reach_the_bucket_return_their_files_to_the_cli
     closed.close()
     assert modes == [("return", f"1 of 1 workers do not see {url}")]
     assert [r.status for r in sorted(records, key=lambda r: r.case)] == ["ok", "ok", "ok"]
-    assert sorted(fs.ls(f"{bucket}/ret/s3sweep/cases", detail=False)) == \
-        [f"{bucket}/ret/s3sweep/cases/{n}" for n in CASES]
+    assert len(fs.ls(f"{bucket}/ret/s3sweep/cases", detail=False)) == 3  # a one-case batch per task, one PUT each
+    assert UrlStudyStore(url, "s3sweep").stored_cases() == CASES
 
 
 def test_without_conditional_creates_the_lock_is_created_then_verified(s3):

@@ -3,6 +3,8 @@ environment comparison, which FMUs a run needs. (The cluster itself: test_dask_b
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from runner.execution.env_check import WorkerEnvironmentError, differences, environment, guarded
@@ -40,33 +42,38 @@ def test_a_returned_chunk_stores_the_files_a_shared_worker_writes(tmp_path):
     run_chunk(tasks_for(shared))  # what a worker that sees the folder writes
     tasks = tasks_for(client)
     returned = run_chunk_returning(tasks)
-    assert sorted(returned.files) == [0, 2]  # case 1 escapes the well: a failed record, no file
+    assert len(returned.files) == 1  # the chunk's one batch: cases 0 and 2 (case 1 escapes the well: no copy)
     assert [r.status for r in returned.records] == ["ok", "failed", "ok"]
+    assert [r.file for r in returned.records] == [*returned.files, "", *returned.files]
     assert not list((client / "modes" / "cases").iterdir())  # the worker wrote nothing into the client's folder
     records = store_returned(returned, tasks)
     assert [r.status for r in records] == ["ok", "failed", "ok"]
-    for i in (0, 2):
-        name = f"modes/cases/case-{i:04d}.parquet"
-        assert (client / name).read_bytes() == (shared / name).read_bytes()
-    assert not (client / "modes/cases/case-0001.parquet").exists()
+    [ours], [theirs] = (sorted((root / "modes" / "cases").iterdir()) for root in (client, shared))
+    assert ours.read_bytes() == theirs.read_bytes()  # the very file a shared-mode worker writes
+    assert StudyStore(client, "modes").stored_cases() == [0, 2]
 
 
 def test_the_client_refuses_bytes_that_are_not_a_case_file(tmp_path):
     tasks = tasks_for(tmp_path)
     returned = run_chunk_returning(tasks[:1])
     store = StudyStore(tmp_path, "modes")
-    with pytest.raises(StoreError, match="not a case file"):
-        store.write_case_bytes(0, returned.files[0][:-100])  # truncated in transit
-    assert not store.case_path(0).exists()
+    [(name, data)] = returned.files.items()
+    with pytest.raises(StoreError, match="not a batch file"):
+        store.write_batch_bytes(name, data[:-100])  # truncated in transit
+    with pytest.raises(StoreError, match="not a batch file's name"):
+        store.write_batch_bytes("../../elsewhere.parquet", data)
+    assert store.stored_cases() == [] and not list((store.dir / "cases").iterdir())
     with pytest.raises(StoreError, match="outside the results folder"):
-        StudyStore(tmp_path, "../elsewhere").write_case_bytes(0, returned.files[0])
+        StudyStore(tmp_path, "../elsewhere").write_batch_bytes(name, data)
+    records = store_returned(replace(returned, files={name: data[:-100]}), tasks[:1])
+    assert records[0].status == "failed" and "not a batch file" in records[0].error
 
 
 def test_an_ok_record_without_a_file_is_a_failure(tmp_path):
     tasks = tasks_for(tmp_path)
     returned = run_chunk_returning(tasks[:1])
     returned.files.clear()
-    assert store_returned(returned, tasks[:1])[0].error == "the worker returned no case file"
+    assert store_returned(returned, tasks[:1])[0].error == "the worker returned no batch file for this case"
     records = run_chunk_returning(tasks[:1]).records  # ok, but its file is in no folder of this process
     assert "where this process cannot see it" in check_shared(records, tasks[:1])[0].error
 
