@@ -11,7 +11,6 @@ a worker killed mid-run does not lose the run.
 
 from __future__ import annotations
 
-import hashlib
 import os
 import subprocess
 import sys
@@ -22,6 +21,7 @@ import pandas as pd
 import pytest
 
 from runner.cli import main
+from runner.store import StudyStore
 
 pytest.importorskip("dask.distributed")
 
@@ -93,12 +93,13 @@ def run_both(write_study, text: str, cluster, tmp_path, *extra: str, capsys=None
 
 
 def assert_same_results(dask_out: Path, local_out: Path, study: str, cases: int) -> None:
-    """Every case file in the client's folder, byte for byte the local run's; the manifests equal."""
-    got = sorted(p.name for p in (dask_out / study / "cases").iterdir())
-    assert got == [f"case-{i:04d}.parquet" for i in range(cases)]
-    for name in got:
-        a, b = (dask_out / study / "cases" / name).read_bytes(), (local_out / study / "cases" / name).read_bytes()
-        assert hashlib.sha256(a).hexdigest() == hashlib.sha256(b).hexdigest(), name
+    """Every case in the client's folder, its columns, units and digest the local run's (the batch
+    boundaries may differ: other workers, other chunks); the manifests equal."""
+    a, b = StudyStore(dask_out, study), StudyStore(local_out, study)
+    assert a.stored_cases() == b.stored_cases() == list(range(cases))
+    for case in range(cases):
+        assert a.case_table(case, verify=True).equals(b.case_table(case, verify=True)), case
+        assert a.case_meta(case)["digest"] == b.case_meta(case)["digest"]
     ma = pd.read_parquet(dask_out / study / "cases.parquet").drop(columns=VOLATILE)
     mb = pd.read_parquet(local_out / study / "cases.parquet").drop(columns=VOLATILE)
     assert (ma["status"] == "ok").all()
@@ -202,10 +203,13 @@ def test_kill_9_of_a_blind_worker_mid_run_still_completes(tmp_path, write_study)
                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         cases = out / "blind_kill" / "cases"
         deadline = time.monotonic() + 300
-        while time.monotonic() < deadline and len(list(cases.glob("case-*.parquet"))) < 2 and proc.poll() is None:
+        def stored() -> int:  # cases in the whole batch files the client has written
+            return len(StudyStore(out, "blind_kill").stored_cases()) if cases.is_dir() else 0
+
+        while time.monotonic() < deadline and stored() < 2 and proc.poll() is None:
             time.sleep(0.05)
         cluster.kill(cluster.workers[0])
-        done_at_kill = len(list(cases.glob("case-*.parquet")))
+        done_at_kill = stored()
         output, _ = proc.communicate(timeout=600)
         assert proc.returncode == 0, output
         assert 2 <= done_at_kill < 24, "the kill must land part-way through the sweep"
