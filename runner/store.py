@@ -96,9 +96,18 @@ class StudyStore:
     root: Path
     name: str
 
+    # caches of what this object read of the folder (class attributes, not dataclass fields: no annotation)
+    _index = None  # the case index (``case_index``)
+    _held = None  # (file name, table) of the batch file read last: readers of cases in a row read it once
+    unreadable = ()  # names of case files whose footer could not be read (at the last ``case_index``)
+
     def __post_init__(self) -> None:
         self.root = Path(self.root)
         self.dir = _inside(self.root, self.root / self.name)
+
+    def _forget(self) -> None:
+        """Drop what this object cached of the folder (after it wrote into it)."""
+        self._index = self._held = None
 
     # -- paths ----------------------------------------------------------------------------
     def case_file(self, index: int) -> Path | None:
@@ -200,6 +209,7 @@ class StudyStore:
         other processes (workers) write into. A file whose footer cannot be read is left out (its
         cases are absent: run again) and listed in ``unreadable``."""
         if refresh or self._index is None:
+            self._held = None
             files = self.data_files()
             index: dict[int, list[Copy]] = {}
             self.unreadable = []
@@ -232,9 +242,6 @@ class StudyStore:
                 out.append(None)
         return out
 
-    _index = None  # the case index, cached (not a dataclass field: no annotation)
-    unreadable = ()  # names of case files whose footer could not be read (at the last ``case_index``)
-
     def copy_of(self, index: int) -> Copy | None:
         """The current copy of a case, or None."""
         copies = self.case_index().get(int(index))
@@ -264,7 +271,7 @@ class StudyStore:
         table = batch_table(outputs, [case_table(o) for o in outputs], generation, META_KEY)
         name = batch_name(min(o.index for o in outputs))
         self._write_table(table, self._join("cases", name))
-        self._index = None
+        self._forget()
         if settle:
             self.settle({o.index: name for o in outputs})
         return name
@@ -328,16 +335,16 @@ class StudyStore:
         return next(self.case_tables([int(index)], verify))[1]
 
     def case_tables(self, indices: Iterable[int], verify: bool = False) -> Iterable[tuple[int, pa.Table]]:
-        """(case, table) of each case, each file read once for a run of its cases (cases in order share files)."""
-        held: tuple[str, pa.Table] | None = None
+        """(case, table) of each case, each file read once for a run of its cases (cases in order share files;
+        the file read last is kept for the next call, e.g. a reference claim reading case after case)."""
         for index in indices:
             copy = self.copy_of(index)
             if copy is None:
                 raise FileNotFoundError(f"{self.location}: case {index} has no stored copy")
             path = self._join("cases", copy.file)
-            if held is None or held[0] != copy.file:
-                held = (copy.file, self._read_table(path))
-            table = held[1]
+            if self._held is None or self._held[0] != copy.file:
+                self._held = (copy.file, self._read_table(path))
+            table = self._held[1]
             if verify and copy.meta.get(DIGEST_KEY) and not case_is_intact(table, copy, DIGEST_KEY):
                 raise StoreError(f"{path}: case {index}'s content does not match its recorded checksum "
                                  "(the file is damaged)")
@@ -391,7 +398,7 @@ class StudyStore:
                 self._remove(self._join("cases", name))
             else:
                 self._rewrite_without(name, {c: cases[c] for c in sorted(kept)})
-        self._index = None
+        self._forget()
         return changed
 
     def _rewrite_without(self, name: str, kept: dict[int, Copy]) -> None:
@@ -493,7 +500,7 @@ class StudyStore:
             raise StoreError(f"{name}: the returned bytes are not a batch file ({type(exc).__name__}: {exc})") from None
         path = self._join("cases", name)
         self._write_bytes(path, data)
-        self._index = None
+        self._forget()
         return path
 
     def read_file_bytes(self, name: str) -> bytes:
