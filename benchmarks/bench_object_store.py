@@ -6,9 +6,10 @@ large against computing it, the worst case for a remote store), run in this proc
 process and no worker needs the S3 variables). Timed, in alternating rounds:
 
 - ``run``: the cases computed and written: into a local folder, and into ``s3://``;
-- ``resume``: the reuse check of every stored case (each object read and its digest checked):
-  ``UrlStudyStore.verified_metas`` fetching 64 objects concurrently, against the same check one
-  case after the other (``StudyStore.verified_metas``, the local store's loop);
+- ``resume``: the reuse check of every stored case (footers, then each batch object holding a
+  candidate read and its cases' digests checked): ``UrlStudyStore`` fetching 64 objects
+  concurrently, against the same check fetching them one after the other (``StudyStore._read_tables``,
+  the local store's loop);
 - ``units``: units.json's footer reads: concurrent ranged GETs against one ``open`` per file.
 
 The server is moto in a process of its own on this machine (its CPU taken from the same two
@@ -21,6 +22,7 @@ Run: python benchmarks/bench_object_store.py [--cases N] [--rounds R]  (needs mo
 from __future__ import annotations
 
 import argparse
+import copy
 import os
 import shutil
 import socket
@@ -109,10 +111,12 @@ def main() -> None:
                     times[name].append(timed(lambda: execute(tasks, store, opts)))
                 store = open_store(roots["s3"], study.name)
                 keys = {t.index: t.key for t in tasks}
+                serial = copy.copy(store)  # the same store, its objects fetched one after the other
+                serial._read_tables = lambda paths: StudyStore._read_tables(serial, paths)
                 pairs = [("resume batched", lambda: store.verified_metas(keys)),
-                         ("resume one by one", lambda: StudyStore.verified_metas(store, keys)),
-                         ("units batched", lambda: store._read_schemas(store.case_files())),
-                         ("units one by one", lambda: [store._read_schema(p) for p in store.case_files()])]
+                         ("resume one by one", lambda: serial.verified_metas(keys)),
+                         ("units batched", lambda: store._read_schemas(store.data_files())),
+                         ("units one by one", lambda: [store._read_schema(p) for p in store.data_files()])]
                 for name, fn in (pairs if r % 2 == 0 else pairs[::-1]):
                     times[name].append(timed(fn))
                 assert len(store.verified_metas(keys)) == args.cases
