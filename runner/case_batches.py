@@ -18,6 +18,7 @@ ties (the same run retrying a case after a worker crash) go to the later file na
 
 from __future__ import annotations
 
+import hashlib
 import json
 import re
 import secrets
@@ -90,21 +91,72 @@ def case_table(output: CaseOutput) -> pa.Table:
     return table.append_column(CASE_COLUMN, pa.array(np.full(table.num_rows, output.index, np.int64)))
 
 
-def batch_table(outputs: Sequence[CaseOutput], tables: Sequence[pa.Table], generation: int,
-                meta_key: bytes) -> pa.Table:
-    """The batch file's table: the cases' tables one after the other (in case order), every case's
-    key, digest, columns and rows in the footer. The digests are taken of the batch's own slices,
-    so they are what a reader of the file recomputes."""
-    order = sorted(range(len(outputs)), key=lambda k: outputs[k].index)
-    table = pa.concat_tables([tables[k] for k in order], promote_options="default")
+def plain_columns(output: CaseOutput) -> bool:
+    """Whether every column is a 1-D array of numbers or booleans (what the batched fast path stores)."""
+    return all(getattr(v, "ndim", None) == 1 and v.dtype.kind in "fiub" for v in output.columns.values()) \
+        and CASE_COLUMN not in output.columns
+
+
+def batch_table(outputs: Sequence[CaseOutput], generation: int, meta_key: bytes) -> pa.Table:
+    """The batch file's table: the cases' columns one case after the other (in case order), every
+    case's key, digest, columns and rows in the footer.
+
+    When the cases share their columns and dtypes (a sweep), each column is concatenated in numpy
+    and its digests taken of the arrays (``array_digest``: what ``table_digest`` gives for the
+    case's slice of the file); otherwise through one table per case, the digests taken of the
+    batch's own slices. Either way a reader recomputes the digest from the file."""
+    order = sorted(outputs, key=lambda o: o.index)
+    if all(plain_columns(o) for o in order) and len({_signature(o) for o in order}) == 1:
+        return _uniform_batch(order, generation, meta_key)
+    tables = [case_table(o) for o in order]
+    table = pa.concat_tables(tables, promote_options="default")
     cases, start = {}, 0
-    for k in order:
-        out, rows = outputs[k], tables[k].num_rows
-        names = [c for c in tables[k].column_names if c != CASE_COLUMN]
+    for out, part_table in zip(order, tables):
+        rows = part_table.num_rows
+        names = [c for c in part_table.column_names if c != CASE_COLUMN]
         part = table.slice(start, rows).select(names)
         cases[str(out.index)] = {**out.meta, "case": out.index, "columns": names, "rows": [start, rows],
                                  "digest": table_digest(part)}
         start += rows
+    return _with_footer(table, generation, cases, meta_key)
+
+
+def _signature(output: CaseOutput) -> tuple:
+    return tuple((name, np.asarray(v).dtype.str) for name, v in output.columns.items())
+
+
+def _uniform_batch(order: Sequence[CaseOutput], generation: int, meta_key: bytes) -> pa.Table:
+    names = list(order[0].columns)
+    units = order[0].units
+    arrays = {n: np.concatenate([np.ascontiguousarray(o.columns[n]) for o in order]) if order else [] for n in names}
+    lengths = [len(next(iter(o.columns.values()))) if o.columns else 0 for o in order]
+    for o, n_rows in zip(order, lengths):
+        if any(len(v) != n_rows for v in o.columns.values()):
+            raise ValueError(f"case {o.index}: its columns differ in length")
+    fields = [pa.field(n, pa.from_numpy_dtype(arrays[n].dtype), metadata={b"unit": units[n].encode()} if units.get(n) else None)
+              for n in names]
+    case_ids = np.repeat(np.array([o.index for o in order], np.int64), lengths)
+    table = pa.Table.from_arrays([pa.array(arrays[n]) for n in names] + [pa.array(case_ids)],
+                                 schema=pa.schema([*fields, pa.field(CASE_COLUMN, pa.int64())]))
+    cases, start = {}, 0
+    for o, rows in zip(order, lengths):
+        cases[str(o.index)] = {**o.meta, "case": o.index, "columns": names, "rows": [start, rows],
+                               "digest": array_digest({n: arrays[n][start:start + rows] for n in names})}
+        start += rows
+    return _with_footer(table, generation, cases, meta_key)
+
+
+def array_digest(columns: dict[str, np.ndarray]) -> str:
+    """``table_digest`` of a table of these 1-D numeric columns, from the arrays themselves (no nulls:
+    a NaN is a value in Arrow made from numpy), without building the table."""
+    h = hashlib.sha256()
+    for name, values in columns.items():
+        h.update(json.dumps([name, str(pa.from_numpy_dtype(values.dtype))]).encode())
+        h.update(np.ascontiguousarray(values).tobytes())
+    return h.hexdigest()
+
+
+def _with_footer(table: pa.Table, generation: int, cases: dict[str, Any], meta_key: bytes) -> pa.Table:
     footer = {"layout": LAYOUT, "generation": generation, "cases": cases}
     return table.replace_schema_metadata({meta_key: json.dumps(footer, default=str).encode()})
 

@@ -38,7 +38,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from .case_batches import (BATCH_GLOB, CASE_COLUMN, LEGACY_GLOB, CaseOutput, Copy, batch_name, batch_table,
-                           case_is_intact, case_table, footer_copies, is_case_file, slice_case)
+                           case_is_intact, footer_copies, is_case_file, slice_case)
 from .paths import RESERVED_NAMES, reserved_name_problem
 from .files import (TMP_MARK, FolderLock, StoreError, atomic_write, atomic_write_bytes,
                     remove_stale_temporaries, table_digest)
@@ -268,7 +268,7 @@ class StudyStore:
         if not outputs:
             raise ValueError("a batch needs at least one case")
         generation = self.next_generation() if generation is None else generation
-        table = batch_table(outputs, [case_table(o) for o in outputs], generation, META_KEY)
+        table = batch_table(outputs, generation, META_KEY)
         name = batch_name(min(o.index for o in outputs))
         self._write_table(table, self._join("cases", name))
         self._forget()

@@ -121,9 +121,10 @@ def _finish(task: CaseTask, result: Any, wall: float) -> tuple[CaseRecord, CaseO
         if traj is not None and traj.time is not None:  # a time series: time first
             columns, units = {"time": traj.time, **columns}, {"time": "s", **units}
         output = CaseOutput(task.index, columns, units, meta)
-        from ..case_batches import case_table
+        from ..case_batches import case_table, plain_columns
 
-        case_table(output)  # a column Arrow cannot store fails this case, not its batch
+        if not plain_columns(output):
+            case_table(output)  # a column Arrow cannot store fails this case, not its batch
         record.scalars, record.scalar_units = result.scalars, result.scalar_units
         return record, output
     except Exception as exc:  # a failing case is data, not a crash of the sweep
