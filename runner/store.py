@@ -41,13 +41,13 @@ from .case_batches import (BATCH_GLOB, CASE_COLUMN, LEGACY_GLOB, CaseOutput, Cop
                            case_is_intact, footer_copies, is_case_file, slice_case)
 from .paths import RESERVED_NAMES, reserved_name_problem
 from .files import (TMP_MARK, FolderLock, StoreError, atomic_write, atomic_write_bytes,
-                    remove_stale_temporaries, table_digest)
+                    remove_stale_temporaries)
 
 __all__ = ["CaseOutput", "META_KEY", "RESERVED_NAMES", "TMP_MARK", "StoreError", "StoredStudy", "StudyStore", "atomic_write",
            "atomic_write_bytes", "reserved_name_problem"]
 
 META_KEY = b"cjoint"
-DIGEST_KEY = "digest"  # in a case file's metadata: ``table_digest`` of its columns
+DIGEST_KEY = "digest"  # in each case's metadata: ``table_digest`` of its own columns
 
 
 def _inside(root: Path, path: Path) -> Path:
@@ -76,17 +76,6 @@ def _atomic_parquet(table: pa.Table, path: Path) -> None:
 def parquet_options(table: pa.Table) -> dict[str, Any]:
     """The writer options of every results file (local or in an object store: the same bytes)."""
     return {"compression": "zstd", "use_dictionary": [f.name for f in table.schema if not pa.types.is_floating(f.type)]}
-
-
-def _column_table(columns: dict[str, np.ndarray], units: dict[str, str], meta: dict[str, Any]) -> pa.Table:
-    fields, arrays = [], []
-    for name, values in columns.items():
-        arr = pa.array(np.asarray(values))
-        unit = units.get(name)
-        fields.append(pa.field(name, arr.type, metadata={b"unit": unit.encode()} if unit else None))
-        arrays.append(arr)
-    schema = pa.schema(fields, metadata={META_KEY: json.dumps(meta, default=str).encode()})
-    return pa.Table.from_arrays(arrays, schema=schema)
 
 
 @dataclass

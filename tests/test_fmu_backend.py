@@ -14,11 +14,9 @@ from pathlib import Path
 
 import fmpy
 import numpy as np
-import pyarrow.parquet as pq
-
-from cjoint import load_case
 import pytest
 
+from cjoint import load_case
 from fmu_src.model import Gravity, Harmonic, PolynomialTorque, SeriesElastic
 from fmu_support import CASES, built_fmus
 from runner.backends import SolverOptions, TimeGrid, get_backend
