@@ -46,8 +46,9 @@ def load_case(study_dir: StudyDir, case: int) -> pd.DataFrame:
         >>> series.attrs["units"]["omega"]                                  # doctest: +SKIP
         'rad/s'
 
-    Raises FileNotFoundError naming the case's status and error when it has no file
-    (a failed case) or the study has no such case.
+    Reads the case's rows of the batch file that holds it (or its own file in a folder of the
+    previous layout). Raises FileNotFoundError naming the case's status and error when it is not
+    stored (a failed case) or the study has no such case.
     """
     from runner.frames import case_frame
 
