@@ -18,7 +18,7 @@ import pytest
 from cjoint import load, load_case
 from runner.cli import main
 from runner.execution import chunks as chunking
-from runner.paths import BASELINE_DIR, ROOT
+from runner.paths import ROOT
 from runner.store import META_KEY, CaseOutput, StudyStore
 
 SWEEP = """\
@@ -172,15 +172,17 @@ def test_byte_flips_in_a_batch_rerun_its_cases_and_the_damaged_file_goes(write_s
 
 
 # -- folders of the previous layout: one file per case -------------------------------------------
-LEGACY_STUDY = "ch6_3_fig6_5_frequency_response_vary_tau"  # 3 cases of the committed baseline, < 1 s
+LEGACY_STUDY = "ch6_3_fig6_5_frequency_response_vary_tau"  # 3 cases, < 1 s to recompute
+# a copy of that study as the committed baseline held it before the batch layout (one file per case), kept
+# here so these tests keep their sample after results/baseline is rewritten in the batch layout
+LEGACY_DIR = Path(__file__).parent / "data" / "legacy_layout"
 
 
 @pytest.fixture()
 def legacy(tmp_path) -> Path:
-    """A copy of a committed baseline study (written by the previous layout) as a results folder."""
-    source = BASELINE_DIR / LEGACY_STUDY
-    if not list((source / "cases").glob("case-*.parquet")):
-        pytest.skip("the committed baseline is no longer of the previous layout")
+    """A copy of a study written by the previous layout (one file per case) as a results folder."""
+    source = LEGACY_DIR / LEGACY_STUDY
+    assert list((source / "cases").glob("case-*.parquet")), "the old-layout sample is missing"
     shutil.copytree(source, tmp_path / "old" / LEGACY_STUDY)
     return tmp_path / "old"
 
