@@ -19,7 +19,6 @@ import time
 from pathlib import Path
 
 import pandas as pd
-import pyarrow.parquet as pq
 import pytest
 
 from runner.cli import main
@@ -28,6 +27,7 @@ from runner.execution import VOLATILE_COLUMNS
 from runner.files import LOCK_NAME, TMP_MARK
 from runner.freshness import STAMP_NAME
 from runner.paths import ROOT
+from runner.store import StudyStore
 
 STUDY = """\
 name: {name}
@@ -122,7 +122,7 @@ def test_a_failing_drawing_is_written_down_and_the_next_study_completes(tmp_path
     error = json.loads((out / "a" / "plot_error.json").read_text())["error"]
     assert "injected plot failure" in error
     assert pd.read_parquet(out / "a" / "cases.parquet")["status"].tolist() == ["ok"] * 4  # the results stay
-    assert len(list((out / "a" / "cases").glob("case-*.parquet"))) == 4
+    assert StudyStore(out, "a").stored_cases() == [0, 1, 2, 3]
     assert "plots" not in _stamps(out / "a")  # nothing drawn, nothing stamped
     assert "plots failed" in (out / "a" / "report.html").read_text()
     assert (out / "b" / "plots" / "free_vibration.png").is_file() and not (out / "b" / "plot_error.json").exists()
@@ -183,11 +183,15 @@ def test_the_overlapped_run_gives_the_results_of_studies_run_one_at_a_time(tmp_p
         assert main(["run", str(study), "--out", str(alone), "-q", "--workers", "2"]) == 0
     for study in THESIS:
         a, b = together / study.stem, alone / study.stem
-        files = sorted(p.relative_to(a) for p in (a / "cases").glob("case-*.parquet"))
-        assert files and files == sorted(p.relative_to(b) for p in (b / "cases").glob("case-*.parquet"))
-        for name in files:
-            assert pq.read_table(a / name).equals(pq.read_table(b / name))
-            assert pq.read_metadata(a / name).metadata == pq.read_metadata(b / name).metadata
+        stores = StudyStore(together, study.stem), StudyStore(alone, study.stem)
+        cases = stores[0].stored_cases()
+        assert cases and cases == stores[1].stored_cases()
+        for case in cases:  # the same columns, units, key and content digest (batch file names differ)
+            (frame_a, units_a), (frame_b, units_b) = (s.read_case(case, verify=True) for s in stores)
+            pd.testing.assert_frame_equal(frame_a, frame_b)
+            assert units_a == units_b
+            meta_a, meta_b = (s.case_meta(case) for s in stores)
+            assert {k: meta_a[k] for k in ("key", "digest")} == {k: meta_b[k] for k in ("key", "digest")}
         pd.testing.assert_frame_equal(_manifest(a), _manifest(b))
         verdicts = [json.loads((d / "verdicts.json").read_text()) for d in (a, b)]
         assert verdicts[0] == verdicts[1] and verdicts[0]["claims"]

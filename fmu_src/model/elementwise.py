@@ -22,11 +22,14 @@ def as_number(x):
 
 
 def sin(x):
-    return math.sin(x) if isinstance(x, float) else np.sin(x)
+    """math.sin for a finite float; numpy otherwise, so a blown-up state gives NaN as the array path
+    does rather than math's ValueError (a slave discards a step on a non-finite state)."""
+    return math.sin(x) if isinstance(x, float) and math.isfinite(x) else np.sin(x)
 
 
 def cos(x):
-    return math.cos(x) if isinstance(x, float) else np.cos(x)
+    """math.cos for a finite float; numpy otherwise (NaN for an infinite angle, as ``sin``)."""
+    return math.cos(x) if isinstance(x, float) and math.isfinite(x) else np.cos(x)
 
 
 def zeros_like(x):
