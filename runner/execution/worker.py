@@ -12,11 +12,10 @@ from typing import Any, Iterator
 
 from ..backends.base import CaseTimeout, DivergenceError, time_limit
 from ..store import CaseOutput, open_store
+from .chunks import BATCH, batch_cases  # noqa: F401  (BATCH: the least batch, read by tests and docs)
 from .faults import inject_fault
 from .records import CaseRecord
 from .tasks import CaseTask
-
-BATCH = 32  # cases a batchable kind advances together: past ~100 a batch's series outgrow the caches
 
 
 def run_task(task: CaseTask) -> CaseRecord:
@@ -29,7 +28,7 @@ def run_chunk(tasks: list[CaseTask]) -> list[CaseRecord]:
 
     The chunk is the unit of scheduling (large, so the scheduler handles few tasks); the batch
     is the unit of computing (small, so a worker's memory and cache footprint stay bounded):
-    measured per case, batches of 250 cost ~20 % more than batches of 8-64. In a local pool
+    its size follows the cases' work (``chunks.batch_cases``). In a local pool
     worker each batch's records are also sent to the parent as soon as the batch is done
     (``report_batches``), so progress follows batches, not chunks.
     """
@@ -43,8 +42,9 @@ def run_chunk(tasks: list[CaseTask]) -> list[CaseRecord]:
 
 def run_batches(tasks: list[CaseTask]) -> Iterator[list[CaseRecord]]:
     """A chunk's records, batch by batch, each list as soon as its batch's file is written."""
-    for start in range(0, len(tasks), BATCH):
-        yield _run_batch(tasks[start:start + BATCH])
+    size = batch_cases(tasks)
+    for start in range(0, len(tasks), size):
+        yield _run_batch(tasks[start:start + size])
 
 
 _batch_queue: Any = None  # the local pool's queue of finished batches, in its workers (``report_batches``)

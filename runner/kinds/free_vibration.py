@@ -41,7 +41,7 @@ class FreeVibrationStudy(StudyBase):
 REFERENCE_OPTIONS = dict(method="dop853", rtol=1e-12, atol=1e-14)
 
 
-def static_equilibrium(joint: PendulumJoint, theta: np.ndarray) -> float:
+def static_equilibrium(joint: PendulumJoint, theta: np.ndarray, known: list[float] | None = None) -> float:
     """The stable equilibrium the record oscillates about: a root of tau + G = 0 with positive slope.
 
     Roots are bracketed on the range the record spans (sign changes of the restoring torque
@@ -49,15 +49,26 @@ def static_equilibrium(joint: PendulumJoint, theta: np.ndarray) -> float:
     (where a damped record ends) is taken. Measuring crossings about the final sample
     instead biases the period of a decaying record (the level drifts with the envelope).
     Without a stable root in range, the final angle is used.
+
+    ``known``: roots of the same model found for earlier records (a sweep's cases often share
+    the model). A bracket that holds one of them takes it instead of running brentq again: the
+    same root to brentq's 1e-15 (a bracket holding several roots may yield any of them either
+    way); new roots are appended.
     """
     from scipy.optimize import brentq
 
     lo, hi = float(np.min(theta)), float(np.max(theta))
     grid = np.linspace(lo, hi, 4001) if hi > lo else np.array([lo])
     f = restoring(joint, grid)
-    roots = [float(g) for g, v in zip(grid, f) if v == 0.0]
+    roots = [float(g) for g in grid[f == 0.0]]
     for i in np.flatnonzero(np.sign(f[:-1]) * np.sign(f[1:]) < 0):
-        roots.append(brentq(lambda th: float(restoring(joint, th)), grid[i], grid[i + 1], xtol=1e-15, rtol=1e-15))
+        a, b = grid[i], grid[i + 1]
+        root = next((r for r in known if a <= r <= b), None) if known is not None else None
+        if root is None:
+            root = brentq(lambda th: float(restoring(joint, th)), a, b, xtol=1e-15, rtol=1e-15)
+            if known is not None:
+                known.append(root)
+        roots.append(root)
     stable = [r for r in roots if float(tangent_stiffness(joint, np.array(r))) > 0]
     if not stable:
         return float(theta[-1])
@@ -102,20 +113,26 @@ class FreeVibration(Kind):
             return super().run_batch(cases, backend)
         grid, options = grid_and_options(cases[0].simulation)
         trajs = simulate_batch(systems, [initial_state(c.initial) for c in cases], grid, options)
-        return [t if isinstance(t, Exception) else self._result(c, t) for c, t in zip(cases, trajs)]
+        roots: dict[str, list[float]] = {}  # per distinct model: the equilibria found so far
+        return [t if isinstance(t, Exception) else
+                self._result(c, t, system, roots.setdefault(c.model.model_dump_json(), []))
+                for c, t, system in zip(cases, trajs, systems)]
 
-    def _result(self, case: FreeVibrationStudy, traj) -> CaseResult:
+    def _result(self, case: FreeVibrationStudy, traj, joint: PendulumJoint | None = None,
+                known_roots: list[float] | None = None) -> CaseResult:
+        """A case's scalars; ``joint`` is ``pendulum(case.model)`` when the caller built it already."""
+        joint = joint if joint is not None else pendulum(case.model)
         theta, energy = traj["theta"], traj.columns.get("energy")
         s = Scalars()
         s.put("theta_max_abs", refined_max_abs(traj.time, theta, traj["omega"]), "rad")  # read between samples
         s.put("theta_final", float(theta[-1]), "rad")
         s.put("omega_final", float(traj["omega"][-1]), "rad/s")
-        level = static_equilibrium(pendulum(case.model), theta)
+        level = static_equilibrium(joint, theta, known_roots)
         s.put("theta_equilibrium", level, "rad")
         s.put("period_mean", mean_period(traj.time, theta, traj["omega"], level), "s")
         if case.reference_solution:
             grid, options = grid_and_options(case.simulation)
-            ref = get_backend("native").simulate(pendulum(case.model), initial_state(case.initial), grid,
+            ref = get_backend("native").simulate(joint, initial_state(case.initial), grid,
                                                  SolverOptions(**REFERENCE_OPTIONS, theta_bound=options.theta_bound))
             s.put("theta_diff_vs_reference_max", float(np.max(np.abs(theta - ref["theta"]))), "rad")
         if energy is not None and case.model.damping == 0:  # conserved only without damping
