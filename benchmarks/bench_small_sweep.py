@@ -9,7 +9,10 @@ time, theta, omega, alpha per case, like BENCHMARKS.md (h)). Timed, in alternati
   planning, the workers, one batch file per batch, the manifest, units, provenance, the figure);
 - **floor**: in this process, the same cases computed through the kind's batched kernel
   (``Kind.run_batch`` over all cases at once, validated from the same study file) plus writing
-  the same arrays to one Parquet file once (zstd, as the store writes).
+  the same arrays to one Parquet file once (zstd, as the store writes). The floor does the per-case
+  physics the study stores (the kind's scalars: the static equilibrium, the refined extremes, the
+  period), not the kernel alone; what it leaves out is the runner's own work (start-up, planning,
+  workers, per-batch files with keys and digests, manifest, provenance, the figure).
 
 Prints min and median of each and run / floor. The floor runs on one core; the run uses W worker
 processes (default: every core), as a user's run does.
@@ -25,7 +28,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import ROOT, machine
+from _common import ROOT, machine, ratios
 
 STUDY = """\
 name: small_sweep
@@ -102,6 +105,8 @@ def main(argv: list[str]) -> int:
         print(f"{name:6s} min {min(values):7.2f} s  median {statistics.median(values):7.2f} s")
     print(f"run / floor ({args.cases} cases, {args.workers} workers): min {min(times['run']) / min(times['floor']):.2f}"
           f"  median {statistics.median(times['run']) / statistics.median(times['floor']):.2f}  (target <= 2)")
+    ratios("small_sweep.run_vs_floor", min(times["run"]) / min(times["floor"]),
+           statistics.median(times["run"]) / statistics.median(times["floor"]), "<=2")
     print(machine())
     return 0
 
