@@ -10,7 +10,7 @@ The ETA is the mean wall time of the cases run so far times the cases still to r
 (reused cases cost nothing and are not counted as run). Cases of different studies cost
 different times, so it is an estimate that improves as the run goes on.
 
-Batchable kinds compute a batch of cases in one call (``runner.execution.worker.BATCH``
+Batchable kinds compute a batch of cases in one call (``runner.execution.chunks.batch_cases``
 cases), so such a study advances batch by batch: a worker hands each batch's records back
 as soon as its files are written (``local_pool``: through a queue, while the rest of its
 chunk runs), not when its whole chunk is done. On Dask a chunk still comes back whole.
