@@ -120,3 +120,43 @@ def test_recovers_b_from_an_independently_simulated_quantised_record():
         lo, hi = res.interval(name)
         assert lo < true < hi, name
     assert res.value("B") == pytest.approx(B, rel=0.02)
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_free_vibration_matches_the_closed_form_linear_oscillator(compiled):
+    """Linear joint, no gravity: theta = theta0 e^(-z w t) (cos wd t + z w / wd sin wd t), on both paths
+    of the right-hand side (compiled lanes and Python floats), for one lane and a batch of three."""
+    from fmu_src.model import compiled as kernels
+
+    if compiled and not kernels.AVAILABLE:
+        pytest.skip("numba not installed")
+    damping = np.array([B, 2 * B, 0.5 * B])
+    theta = simulate_free_vibration(PendulumJoint(I, damping, PolynomialTorque(A, 0.0)), TIME, THETA0,
+                                    compiled=compiled)
+    w = np.sqrt(A / I)
+    zeta = damping[:, None] / (2 * np.sqrt(A * I))
+    wd = w * np.sqrt(1 - zeta**2)
+    exact = THETA0 * np.exp(-zeta * w * TIME) * (np.cos(wd * TIME) + zeta * w / wd * np.sin(wd * TIME))
+    assert np.abs(theta - exact).max() < 1e-9 * THETA0
+    one = simulate_free_vibration(PendulumJoint(I, B, PolynomialTorque(A, 0.0)), TIME, THETA0, compiled=compiled)
+    assert one.shape == TIME.shape and np.abs(one - exact[0]).max() < 1e-9 * THETA0
+
+
+def test_compiled_and_float_right_hand_sides_give_the_same_identification():
+    """The compiled lanes multiply by 1/inertia where the model divides: rounding, so the fitted B and
+    release angle agree far inside the solver tolerance (rtol 1e-11 on the trajectory)."""
+    from unittest import mock
+
+    from fmu_src.model import compiled as kernels
+    from runner.analysis import identification
+
+    if not kernels.AVAILABLE:
+        pytest.skip("numba not installed")
+    time, meas = TIME[:400], _record(3)[1][:400]
+    fast = identify_damping(time, meas, I, A, Y, GRAVITY)
+    plain = simulate_free_vibration
+    with mock.patch.object(identification, "simulate_free_vibration",
+                           lambda *a, **k: plain(*a, compiled=False, **k)):
+        slow = identify_damping(time, meas, I, A, Y, GRAVITY)
+    np.testing.assert_allclose(fast.estimate, slow.estimate, rtol=1e-9)
+    np.testing.assert_allclose(fast.simulated, slow.simulated, rtol=0, atol=1e-11 * THETA0)

@@ -157,6 +157,21 @@ def _rhs(law, grav, p, s, th, om, phase, inv_i):
 
 
 @_jit()
+def lanes_rhs(law, grav, params, inv_i, t, y):
+    """PendulumJoint.rhs of n cases at time t for an adaptive solver's flat state [theta_0..n, omega_0..n].
+
+    Why: scipy's solvers call the right-hand side once per stage; on Python floats that costs ~3 us a
+    lane plus the call's own list handling (the damping identification: 85k calls, 60 % of its time).
+    Same formula as ``_rhs`` (the inertia as a multiplication by ``inv_i``: rounding-level against the
+    model's division)."""
+    n = params.shape[0]
+    out = np.empty(2 * n)
+    for i in range(n):
+        out[i], out[n + i] = _rhs(law, grav, params[i], t, y[i], y[n + i], False, inv_i[i])
+    return out
+
+
+@_jit()
 def _rk4(law, grav, p, s, th, om, h, phase, inv_i):
     """rk4_step with the operation order of stepping.py."""
     a1, b1 = _rhs(law, grav, p, s, th, om, phase, inv_i)

@@ -59,10 +59,14 @@ def nrmse_fit_percent(measured: np.ndarray, simulated: np.ndarray) -> float:
     return float(100.0 * (1.0 - np.linalg.norm(y - simulated) / np.linalg.norm(y - y.mean())))
 
 
-def simulate_free_vibration(model: PendulumJoint, time: np.ndarray, theta0, omega0=0.0) -> np.ndarray:
+def simulate_free_vibration(model: PendulumJoint, time: np.ndarray, theta0, omega0=0.0,
+                            compiled: bool | None = None) -> np.ndarray:
     """theta at ``time`` (starting at time[0]); parameters may be arrays of shape (n,) for a batch.
 
-    Returns shape (len(time),) for scalar parameters, (n, len(time)) for a batch.
+    Returns shape (len(time),) for scalar parameters, (n, len(time)) for a batch. The right-hand side
+    runs in the compiled kernels' ``lanes_rhs`` where numba and the model allow (``compiled=None``),
+    else on Python floats (``compiled=False``); the two agree to rounding (the compiled one multiplies
+    by 1/inertia), which moves the identified values by far less than the solver tolerance.
     """
     from scipy.integrate import solve_ivp  # ~0.4 s to import: only when a record is simulated, not when validated
 
@@ -73,13 +77,27 @@ def simulate_free_vibration(model: PendulumJoint, time: np.ndarray, theta0, omeg
     # Each lane on plain floats (fmu_src.model.elementwise): the same operations as on the (2, n) arrays, so
     # the same numbers, at ~3 us a lane and call against ~40 us of numpy overhead per call for the few lanes
     # here (1 for the residual, 1 + parameters for the Jacobian).
-    lanes = [_lane(model, i, params.shape) for i in range(n)]
+    from fmu_src.model import compiled as kernels
 
-    def rhs(t, flat):
-        check_deadline(t)  # the case's time limit (runner.backends.base.time_limit)
-        y = flat.tolist()
-        out = [lane.rhs(t, [y[i], y[n + i]]) for i, lane in enumerate(lanes)]
-        return [d[0] for d in out] + [d[1] for d in out]
+    if compiled is None:
+        compiled = kernels.AVAILABLE and kernels.supports(model)
+    if compiled:
+        packed = kernels.pack(model, (n,) if params.ndim else ())
+        table = packed.params
+        inv_i = 1.0 / table[:, kernels.P_INERTIA]
+        law, grav, lanes_rhs = packed.law, packed.gravity, kernels.lanes_rhs
+
+        def rhs(t, flat):
+            check_deadline(t)  # the case's time limit (runner.backends.base.time_limit)
+            return lanes_rhs(law, grav, table, inv_i, t, flat)
+    else:
+        lanes = [_lane(model, i, params.shape) for i in range(n)]
+
+        def rhs(t, flat):
+            check_deadline(t)
+            y = flat.tolist()
+            out = [lane.rhs(t, [y[i], y[n + i]]) for i, lane in enumerate(lanes)]
+            return [d[0] for d in out] + [d[1] for d in out]
 
     sol = solve_ivp(rhs, (float(time[0]), float(time[-1])), y0.reshape(-1), method="DOP853",
                     t_eval=time, rtol=RTOL, atol=ATOL)
