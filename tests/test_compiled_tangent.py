@@ -350,3 +350,22 @@ def test_a_process_builds_only_the_kernels_of_the_pairs_it_uses():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root, check=True,
                          env={**os.environ, "PYTHONPATH": str(root)}).stdout.strip()
     assert out == "[('monodromy', 0, 2, False)] [(0, 2, False)]"
+
+
+@pytest.mark.parametrize("law, gravity", CASES)
+def test_monodromy_map_packed_once_equals_monodromy(law, gravity):
+    """The shooting's prepared one-period map: bitwise the numbers of ``monodromy`` on every call, for a batch
+    of lanes, an array-valued joint over those lanes and one state of shape (2,)."""
+    j = joint(law, gravity)
+    spp = LAWS[law][-1]
+    advance = ct.monodromy_map(j, STATES.shape[1:], spp)
+    for states in (STATES, 0.5 * STATES[:, ::-1]):
+        got, ref = advance(states), ct.monodromy(j, states, 1, spp)
+        assert np.array_equal(got.state, ref.state) and np.array_equal(got.matrix, ref.matrix)
+    varied = replace(j, damping=j.damping * np.linspace(0.5, 2.0, STATES.shape[1]))
+    got, ref = ct.monodromy_map(varied, STATES.shape[1:], spp)(STATES), ct.monodromy(varied, STATES, 1, spp)
+    assert np.array_equal(got.state, ref.state) and np.array_equal(got.matrix, ref.matrix)
+    one = ct.monodromy_map(j, (), spp)(STATES[:, 2])
+    ref = ct.monodromy(j, STATES[:, 2], 1, spp)
+    assert one.state.shape == ref.state.shape and np.array_equal(one.state, ref.state)
+    assert np.array_equal(one.matrix, ref.matrix)

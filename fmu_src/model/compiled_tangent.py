@@ -276,6 +276,34 @@ def monodromy(joint: PendulumJoint, y0: np.ndarray, periods: int | np.ndarray = 
     return Monodromy(b.out(b.y), b.out(mats))
 
 
+def monodromy_map(joint: PendulumJoint, lanes: tuple[int, ...], steps_per_period: int = 128,
+                  tau0: float = 0.0) -> Callable[[np.ndarray], Monodromy]:
+    """``y0 -> monodromy(joint, y0, 1, steps_per_period, tau0)`` for states of shape (2, *lanes), with the
+    joint packed once: Newton shooting calls the one-period map several times per orbit on the same joint,
+    and packing it (parameter table, coefficient and forcing tables, thread rule) cost about as much as
+    the one-lane kernel call. Same kernel, same arguments, so the same numbers as ``monodromy``."""
+    b = _prepare(joint, np.zeros((2,) + tuple(lanes)), steps_per_period, tau0)
+    n = b.q.shape[0]
+    nper = np.ones(n, dtype=np.int64)
+    run = None if numba is None else _kernel("monodromy", b.law, b.grav, _parallel(b, None, nper))
+    full = (2,) + b.shape
+
+    def advance(y0: np.ndarray) -> Monodromy:
+        y0 = np.asarray(y0, dtype=float)
+        if y0.ndim == 1:
+            y0 = y0.reshape((2,) + (1,) * len(b.shape))
+        batch = _Batch(b.law, b.grav, b.q, np.broadcast_to(y0, full).reshape(2, n).T.copy(order="C"), b.shape,
+                       b.omega, b.tab, b.h, b.spp)
+        mats = np.empty((n, 2, 2))
+        if run is None:
+            _numpy_monodromy(batch, nper, mats)
+        else:
+            run(batch.q, batch.y, nper, batch.tab, batch.spp, batch.h, mats)
+        return Monodromy(batch.out(batch.y), batch.out(mats))
+
+    return advance
+
+
 def floquet_multipliers(matrix: np.ndarray) -> np.ndarray:
     """Eigenvalues (2, *batch) of 2x2 matrices (2, 2, *batch) in closed form (trace, determinant)."""
     m = np.asarray(matrix, dtype=float)

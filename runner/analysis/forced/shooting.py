@@ -65,9 +65,14 @@ def period_map(joint: PendulumJoint, omega: np.ndarray, steps_per_period: int, k
     variational RK4; the two implement one RK4 map and agree to rounding (``use_kernels``).
     """
     if use_kernels(joint, kernels):
+        maps: dict[tuple[int, ...], Callable] = {}  # the joint packed once per lane shape
+
         def advance(p):
             check_deadline(0.0, "forcing phase", "rad")  # the case's time limit, once per period
-            mono = compiled_tangent.monodromy(joint, p, 1, steps_per_period)
+            lanes = p.shape[1:]
+            if lanes not in maps:
+                maps[lanes] = compiled_tangent.monodromy_map(joint, lanes, steps_per_period)
+            mono = maps[lanes](p)
             return mono.state.reshape(p.shape), np.moveaxis(mono.matrix.reshape(2, 2, -1), -1, 0)
 
         return advance
