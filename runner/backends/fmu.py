@@ -27,7 +27,7 @@ import shutil
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Mapping
+from typing import Callable, Mapping
 
 import numpy as np
 
@@ -251,6 +251,34 @@ class FmuInstance:
     def step(self, t: float, h: float) -> None:
         self._call("doStep", t, h)
 
+    def stepper(self, names: tuple[str, ...]) -> Callable[[float, float], list[float]]:
+        """``(t, h) -> values of names after fmi2DoStep(t, h)``: the step-and-read of a stepping loop with the
+        FMI functions bound once. Why: through FMPy's wrappers each step and read builds its ctypes arrays
+        and passes two Python layers (~20 us of a ~30 us step of the C FMU); the calls and their arguments
+        are the same, so are the numbers. A status above fmi2Warning raises FmuCallError as ``_call`` does."""
+        if getattr(self.slave, "fmiCallLogger", None) is not None:  # FMPy's call log asked for: its wrappers
+            def logged(t: float, h: float) -> list[float]:
+                self.step(t, h)
+                return self.get(names)
+            return logged
+        from fmpy.fmi2 import fmi2Real, fmi2True, fmi2ValueReference
+
+        do_step, get_real = self.slave._functions["fmi2DoStep"], self.slave._functions["fmi2GetReal"]
+        slave, messages, n = self.slave, self.messages, len(names)
+        refs, value = (fmi2ValueReference * n)(*[self.fmu.vrs[k] for k in names]), (fmi2Real * n)()
+
+        def step(t: float, h: float) -> list[float]:
+            start = len(messages)
+            status = do_step(slave.component, t, h, fmi2True)
+            if status > 1:
+                raise FmuCallError("doStep", status, [m for _, _, m in messages[start:]])
+            status = get_real(slave.component, refs, n, value)
+            if status > 1:
+                raise FmuCallError("getReal", status, [m for _, _, m in messages[start:]])
+            return value[:]
+
+        return step
+
     def reset(self) -> None:
         self.messages.clear()
         self._call("reset")
@@ -343,12 +371,13 @@ def system_values(system: System, initial: np.ndarray, internal_step: float) -> 
     return values
 
 
-def _step(instance: FmuInstance, t: float, h: float) -> None:
-    """fmi2DoStep; a state that the FMU reports non-finite is a divergence of the case, not an FMU fault."""
+def _step(step: Callable[[float, float], list[float]], t: float, h: float) -> list[float]:
+    """``step(t, h)`` (an instance's ``stepper``); a state that the FMU reports non-finite is a divergence of
+    the case, not an FMU fault."""
     try:
-        instance.step(t, h)
+        return step(t, h)
     except FmuCallError as exc:
-        if any("non-finite" in m for m in exc.messages):
+        if exc.function == "doStep" and any("non-finite" in m for m in exc.messages):
             raise DivergenceError(f"state became non-finite in the step from t = {t:.6g} s") from None
         raise
 
@@ -359,9 +388,9 @@ def run_fmu(instance: FmuInstance, values: Mapping[str, float | int], t: np.ndar
     out = np.empty((len(OUTPUT_NAMES), len(t)))
     instance.initialize(values, float(t[0]))
     out[:, 0] = instance.get(OUTPUT_NAMES)
+    step = instance.stepper(OUTPUT_NAMES)
     for k in range(1, len(t)):
-        _step(instance, float(t[k - 1]), float(t[k] - t[k - 1]))
-        out[:, k] = instance.get(OUTPUT_NAMES)
+        out[:, k] = _step(step, float(t[k - 1]), float(t[k] - t[k - 1]))
         if not np.all(np.isfinite(out[:2, k])):
             raise DivergenceError(f"state became non-finite at t = {t[k]:.6g} s")
         if abs(out[0, k]) > theta_bound:
@@ -421,8 +450,8 @@ def couple_series_elastic(motor: FmuInstance, pendulum: FmuInstance, system: Ser
         pendulum.set_values({"external_torque": torque})
         h = float(t[k + 1] - t[k])
         motor.set_values({"input_angle": th_p + 0.5 * h * om_p})  # over the step: the plate at mid-step
-        _step(motor, float(t[k]), h)
-        _step(pendulum, float(t[k]), h)
+        _step(motor.step, float(t[k]), h)
+        _step(pendulum.step, float(t[k]), h)
     return states
 
 

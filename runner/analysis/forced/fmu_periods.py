@@ -162,10 +162,10 @@ class FmuLanes:
             self._select(j)
             span = TWO_PI / lane.omega / per_period  # one communication step
             t0 = lane.time
+            step = self.instance.stepper(("theta", "omega"))
             for k in range(1, n_out):
                 try:
-                    self.instance.step(t0 + (k - 1) * span, span)
-                    y = self.instance.get(("theta", "omega"))
+                    y = step(t0 + (k - 1) * span, span)
                 except FmuCallError as exc:
                     if not any("non-finite" in m for m in exc.messages):
                         raise
