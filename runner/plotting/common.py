@@ -171,6 +171,26 @@ def pyplot():
     return plt
 
 
+def fixed_grid(rows: int, cols: int, width: float, row_height: float, title: str,
+               left: float = 0.85, right: float = 0.2, bottom: float = 0.55, gap_x: float = 0.95,
+               gap_y: float = 0.8, **subplot_kw):
+    """A figure of ``rows`` x ``cols`` axes in fixed margins (inches), for grids whose labels are known short.
+
+    Constrained layout measures every tick label of every axes twice to place them: half the drawing of a
+    24-axes figure. Here the room is given: ``left`` for the y tick labels and label, ``bottom`` for the x tick
+    labels and label, ``gap_x``/``gap_y`` between axes for those and an axes title, and at the top one line per
+    line of the figure's ``title`` plus an axes title."""
+    top = 0.32 + 0.22 * (title.count("\n") + 1)  # the figure's title and the top row's axes titles
+    height = row_height * rows + top
+    fig, axes = pyplot().subplots(rows, cols, figsize=(width, height), squeeze=False, **subplot_kw)
+    axes_w = (width - left - right - gap_x * (cols - 1)) / cols
+    axes_h = (height - top - bottom - gap_y * (rows - 1)) / rows
+    fig.subplots_adjust(left=left / width, right=1 - right / width, bottom=bottom / height,
+                        top=1 - top / height, wspace=gap_x / axes_w, hspace=gap_y / axes_h)
+    fig.suptitle(title, y=1 - 0.06 / height, va="top")
+    return fig, axes
+
+
 SAVE_DPI = 110  # the resolution of every figure of a study
 
 

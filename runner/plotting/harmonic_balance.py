@@ -9,7 +9,7 @@ import numpy as np
 from ..analysis.forced.phase_integration import TWO_PI
 from ..store import StoredStudy
 from . import plots
-from .common import axis_label, pyplot, sample_cases, save_figure, title_of, with_note
+from .common import axis_label, fixed_grid, pyplot, sample_cases, save_figure, title_of, with_note
 
 MAX_STACKED_CASES = 8  # one row of panels per case: taller figures than this are not read
 
@@ -62,8 +62,8 @@ def plot_hbm_vs_time(stored: StoredStudy) -> list[Path]:
     cases = sample.read(stored)
     if not cases:
         return []
-    fig, axes = pyplot().subplots(len(cases), 3, figsize=(16, 3.8 * len(cases)), squeeze=False,
-                             constrained_layout=True)
+    fig, axes = fixed_grid(len(cases), 3, 16, 3.8, with_note(title_of(stored), sample))
+    legends: list = []  # the entries of the last row that has legends: a row with the same ones has none
     for (row, frame, units), (ax_all, ax_zoom, ax_err) in zip(cases, axes):
         t = frame["time"].to_numpy()
         t_meas = float(row["measure_start_time"])
@@ -85,14 +85,16 @@ def plot_hbm_vs_time(stored: StoredStudy) -> list[Path]:
             ax_err.plot(t[steady], frame["error_hbm1"][steady], "C3-", lw=1.0, label="integration - one-term")
         ax_zoom.set_title(f"after the transient, w = {row['forcing_frequency']:.5g} rad/s")
         ax_err.set_title("difference after the transient")
+        entries = [ax.get_legend_handles_labels()[1] for ax in (ax_all, ax_zoom, ax_err)]
         for ax in (ax_all, ax_zoom, ax_err):
             ax.set_xlabel(axis_label("time", "s"))
             ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=8)
+            if entries != legends:
+                ax.legend(fontsize=8)
+        legends = entries
         ax_all.set_ylabel(axis_label("theta", units.get("theta")))
         ax_zoom.set_ylabel(axis_label("theta", units.get("theta")))
         ax_err.set_ylabel(axis_label("difference in theta", units.get("theta")))
-    fig.suptitle(with_note(title_of(stored), sample))
     path = stored.store.plot_path("hbm_vs_time.png")
     save_figure(fig, path)
     return [path]
