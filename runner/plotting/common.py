@@ -166,6 +166,9 @@ def pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
+    # Axes titles at a fixed height above the axes: no figure here puts ticks on top, and matplotlib's
+    # automatic height measures the tick labels of every axes at every drawing to find that out (~1/3 of one).
+    matplotlib.rcParams["axes.titley"] = 1.0
     import matplotlib.pyplot as plt
 
     return plt

@@ -21,8 +21,7 @@ def plot_backbone(stored: StoredStudy) -> list[Path]:
     cases = sample.read(stored)
     if not cases:
         return []
-    fig, axes = pyplot().subplots(len(cases), 2, figsize=(11, 4.0 * len(cases)), squeeze=False,
-                             constrained_layout=True)
+    fig, axes = fixed_grid(len(cases), 2, 11, 4.0, with_note(title_of(stored), sample))
     for (row, frame, units), (ax_w, ax_e) in zip(cases, axes):
         label = stored.label(row)
         ax_w.plot(frame["peak"], frame["frequency_exact"], "k-", lw=2.2, alpha=0.35, label="exact (energy integral)")
@@ -47,7 +46,6 @@ def plot_backbone(stored: StoredStudy) -> list[Path]:
             ax.grid(True, alpha=0.3)
             if ax.get_legend_handles_labels()[0]:
                 ax.legend(fontsize=8)
-    fig.suptitle(with_note(title_of(stored), sample))
     path = stored.store.plot_path("backbone.png")
     save_figure(fig, path)
     return [path]
