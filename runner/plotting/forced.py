@@ -8,7 +8,7 @@ import numpy as np
 
 from ..store import StoredStudy
 from . import plots
-from .common import (as_number as _number, axis_label, noted, per_case_figures, pyplot, sample_cases, save_figure,
+from .common import (as_number as _number, axis_label, fixed_grid, noted, per_case_figures, pyplot, sample_cases, save_figure,
                      title_of, with_note)
 
 # --------------------------------------------------------------------------- forced_response
@@ -34,7 +34,7 @@ def forced_case_figure(frame, units: dict[str, str], path: Path, title: str) -> 
     steady = frame["steady"].to_numpy(bool)
     strobe = frame["strobe"].to_numpy(bool)
     t, th, om = frame["time"].to_numpy(), frame["theta"].to_numpy(), frame["omega"].to_numpy()
-    fig, (ax_t, ax_p, ax_s) = plt.subplots(1, 3, figsize=(16, 4.4), constrained_layout=True)
+    fig, ((ax_t, ax_p, ax_s),) = fixed_grid(1, 3, 16, 4.4, title)
     ax_t.plot(t[~steady], th[~steady], color="0.65", lw=0.7, label="transient")
     ax_t.plot(t[steady], th[steady], color="C0", lw=0.8, label="measured window")
     ax_p.plot(th[~steady], om[~steady], color="0.8", lw=0.4, label="transient")
@@ -51,7 +51,6 @@ def forced_case_figure(frame, units: dict[str, str], path: Path, title: str) -> 
         ax.set_title(name)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle(title)
     save_figure(fig, path)
     return path
 
@@ -87,8 +86,9 @@ def response_figure(stored, cases, path: Path, title: str) -> Path:
     plt = pyplot()
 
     refined = any(np.isfinite(_number(row.get(f"jump_{d}_minus_fold"))) for row, _, _ in cases for d in ("up", "down"))
-    fig, axes = plt.subplots(1, 3 if refined else 2, figsize=(18 if refined else 13, 5.6), constrained_layout=True,
-                             gridspec_kw={"width_ratios": [3, 3, 2] if refined else [1, 1]})
+    fig, (axes,) = fixed_grid(1, 3 if refined else 2, 18 if refined else 13, 5.6, title,
+                              gap_x=1.5 if refined else 0.95,  # the jump panel's tick labels name the jumps
+                              gridspec_kw={"width_ratios": [3, 3, 2] if refined else [1, 1]})
     ax_a, ax_p = axes[0], axes[1]
     for n, (row, frame, _units) in enumerate(cases):
         color = f"C{n % 10}"
@@ -120,7 +120,6 @@ def response_figure(stored, cases, path: Path, title: str) -> Path:
     if refined:
         jump_fold_panel(axes[2], stored, cases)
     response_legend(fig, ax_a, stored, cases, any(len(set(f["curve"])) > 2 for _, f, _ in cases))
-    fig.suptitle(title)
     save_figure(fig, path)
     return path
 
