@@ -182,9 +182,10 @@ def fixed_grid(rows: int, cols: int, width: float, row_height: float, title: str
     Constrained layout measures every tick label of every axes twice to place them: half the drawing of a
     24-axes figure. Here the room is given: ``left`` for the y tick labels and label, ``bottom`` for the x tick
     labels and label, ``gap_x``/``gap_y`` between axes for those and an axes title, and at the top one line per
-    line of the figure's ``title`` plus an axes title."""
+    line of the figure's ``title`` plus an axes title. The figure is ``width`` x ``row_height`` per row (inches),
+    the size constrained layout had."""
     top = 0.32 + 0.22 * (title.count("\n") + 1)  # the figure's title and the top row's axes titles
-    height = row_height * rows + top
+    height = row_height * rows  # the size the figure had under constrained layout
     fig, axes = pyplot().subplots(rows, cols, figsize=(width, height), squeeze=False, **subplot_kw)
     axes_w = (width - left - right - gap_x * (cols - 1)) / cols
     axes_h = (height - top - bottom - gap_y * (rows - 1)) / rows
