@@ -28,29 +28,9 @@ from runner.files import LOCK_NAME, TMP_MARK
 from runner.freshness import STAMP_NAME
 from runner.paths import ROOT
 from runner.store import StudyStore
+from run_support import group_alive, write_studies
 
-STUDY = """\
-name: {name}
-kind: free_vibration
-model:
-  inertia: 1.0
-  damping: 0.05
-  torque: {{law: polynomial, a: 1.0, y: 0.5}}
-initial: {{theta: 1.0}}
-simulation: {{t_end: 5, dt: 0.02}}
-sweep:
-  parameters:
-    model.torque.y: [0.5, 1.0, 1.5, 2.0]
-"""
 THESIS = [ROOT / "studies" / "thesis" / f"{name}.yaml" for name in ("fig2_5_torque_fit_N3_F20", "table4_2_torque_fit")]
-
-
-def _studies(tmp_path: Path, *names: str) -> Path:
-    folder = tmp_path / "studies"
-    folder.mkdir()
-    for name in names:
-        (folder / f"{name}.yaml").write_text(STUDY.format(name=name))
-    return folder
 
 
 def _stamps(study: Path) -> dict:
@@ -71,16 +51,8 @@ def _until(condition, what: str, timeout: float = 120.0) -> None:
         time.sleep(0.05)
 
 
-def _group_alive(pgid: int) -> bool:
-    try:
-        os.killpg(pgid, 0)
-    except ProcessLookupError:
-        return False
-    return True
-
-
 def test_a_study_is_drawn_in_another_process_while_the_next_one_computes(tmp_path, monkeypatch):
-    folder, out = _studies(tmp_path, "a", "b"), tmp_path / "res"
+    folder, out = write_studies(tmp_path, "a", "b"), tmp_path / "res"
     # a's drawing may end only once b's manifest is written: a run that draws a before computing b would wait
     # out the hook's limit and then draw a before b exists (the order checked below)
     monkeypatch.setenv(DRAW_FAULT_ENV, f"hold:a:{out / 'b' / 'cases.parquet'}")
@@ -94,7 +66,7 @@ def test_a_study_is_drawn_in_another_process_while_the_next_one_computes(tmp_pat
 
 
 def test_the_folder_stays_locked_until_its_drawing_is_written_and_a_second_run_waits_then_reuses(tmp_path):
-    folder, out = _studies(tmp_path, "a", "b"), tmp_path / "res"
+    folder, out = write_studies(tmp_path, "a", "b"), tmp_path / "res"
     release = tmp_path / "release"
     first = _launch([str(folder), "--out", str(out), "-q", "--workers", "2", "--no-report"],
                     {DRAW_FAULT_ENV: f"hold:a:{release}"}, tmp_path / "first.err")
@@ -116,7 +88,7 @@ def test_the_folder_stays_locked_until_its_drawing_is_written_and_a_second_run_w
 
 
 def test_a_failing_drawing_is_written_down_and_the_next_study_completes(tmp_path, monkeypatch):
-    folder, out = _studies(tmp_path, "a", "b"), tmp_path / "res"
+    folder, out = write_studies(tmp_path, "a", "b"), tmp_path / "res"
     monkeypatch.setenv(DRAW_FAULT_ENV, "fail:a")
     assert main(["run", str(folder), "--out", str(out), "-q", "--workers", "2"]) == 0  # a figure is not a case
     error = json.loads((out / "a" / "plot_error.json").read_text())["error"]
@@ -132,7 +104,7 @@ def test_a_failing_drawing_is_written_down_and_the_next_study_completes(tmp_path
 
 
 def test_a_drawer_that_dies_is_replaced_and_its_study_written_down_as_not_drawn(tmp_path, monkeypatch):
-    folder, out = _studies(tmp_path, "a", "b", "c"), tmp_path / "res"
+    folder, out = write_studies(tmp_path, "a", "b", "c"), tmp_path / "res"
     monkeypatch.setenv(DRAW_FAULT_ENV, "abort:b")
     assert main(["run", str(folder), "--out", str(out), "-q", "--workers", "2", "--no-report"]) == 0
     assert "drawing process died" in json.loads((out / "b" / "plot_error.json").read_text())["error"]
@@ -144,7 +116,7 @@ def test_a_drawer_that_dies_is_replaced_and_its_study_written_down_as_not_drawn(
 
 
 def test_ctrl_c_during_a_drawing_exits_130_at_once_and_leaves_nothing_half_written(tmp_path):
-    folder, out = _studies(tmp_path, "a", "b"), tmp_path / "res"
+    folder, out = write_studies(tmp_path, "a", "b"), tmp_path / "res"
     never = tmp_path / "never"
     proc = _launch([str(folder), "--out", str(out), "-q", "--workers", "2"], {DRAW_FAULT_ENV: f"hold:a:{never}"},
                    tmp_path / "run.err")
@@ -158,7 +130,7 @@ def test_ctrl_c_during_a_drawing_exits_130_at_once_and_leaves_nothing_half_writt
     assert proc.returncode == 130, err
     assert time.monotonic() - sent < 10
     assert "Traceback" not in err
-    _until(lambda: not _group_alive(proc.pid), "the run's processes to end", timeout=10)
+    _until(lambda: not group_alive(proc.pid), "the run's processes to end", timeout=10)
     assert pd.read_parquet(out / "a" / "cases.parquet")["status"].tolist() == ["ok"] * 4
     assert (out / "a" / "provenance.json").is_file()
     assert not list(out.rglob(f"*{TMP_MARK}*"))
@@ -199,7 +171,7 @@ def test_the_overlapped_run_gives_the_results_of_studies_run_one_at_a_time(tmp_p
 
 
 def test_update_baseline_without_reports_is_refused(tmp_path, capsys):
-    folder, out = _studies(tmp_path, "a"), tmp_path / "res"
+    folder, out = write_studies(tmp_path, "a"), tmp_path / "res"
     assert main(["run", str(folder), "--out", str(out), "--update-baseline", "--no-report",
                  "--baseline", str(tmp_path / "baseline")]) == 2
     err = capsys.readouterr().err

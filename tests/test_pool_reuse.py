@@ -18,28 +18,8 @@ import pandas as pd
 
 from runner.cli import main
 from runner.execution.local_pool import pools_started
+from run_support import group_alive, write_studies
 
-STUDY = """\
-name: {name}
-kind: free_vibration
-model:
-  inertia: 1.0
-  damping: 0.05
-  torque: {{law: polynomial, a: 1.0, y: 0.5}}
-initial: {{theta: 1.0}}
-simulation: {{t_end: 5, dt: 0.02}}
-sweep:
-  parameters:
-    model.torque.y: [0.5, 1.0, 1.5, 2.0]
-"""
-
-
-def _studies(tmp_path: Path, *names: str) -> Path:
-    folder = tmp_path / "studies"
-    folder.mkdir()
-    for name in names:
-        (folder / f"{name}.yaml").write_text(STUDY.format(name=name))
-    return folder
 
 
 def _status(out: Path, name: str) -> list[str]:
@@ -52,7 +32,7 @@ def _run(folder: Path, out: Path) -> int:
 
 def test_the_studies_of_a_run_share_one_pool_and_each_run_starts_its_own(tmp_path, monkeypatch):
     monkeypatch.delenv("CJOINT_FAULT_INJECT", raising=False)
-    folder = _studies(tmp_path, "first", "second", "third")
+    folder = write_studies(tmp_path, "first", "second", "third")
     before = pools_started()
     assert _run(folder, tmp_path / "a") == 0
     assert pools_started() - before == 1  # three studies of four chunks each, one pool
@@ -64,7 +44,7 @@ def test_the_studies_of_a_run_share_one_pool_and_each_run_starts_its_own(tmp_pat
 
 def test_a_crash_in_one_study_fails_its_case_only_and_the_next_study_gets_a_fresh_pool(tmp_path, monkeypatch):
     monkeypatch.setenv("CJOINT_FAULT_INJECT", "abort:first:2")
-    folder = _studies(tmp_path, "first", "second", "third")
+    folder = write_studies(tmp_path, "first", "second", "third")
     out = tmp_path / "res"
     before = pools_started()
     assert _run(folder, out) == 1
@@ -74,16 +54,8 @@ def test_a_crash_in_one_study_fails_its_case_only_and_the_next_study_gets_a_fres
     assert pools_started() - before == 2  # the broken pool was replaced once, by one the later studies share
 
 
-def _group_alive(pgid: int) -> bool:
-    try:
-        os.killpg(pgid, 0)
-    except ProcessLookupError:
-        return False
-    return True
-
-
 def test_ctrl_c_in_the_second_study_exits_130_quickly_and_ends_the_shared_workers(tmp_path):
-    folder = _studies(tmp_path, "first", "second")
+    folder = write_studies(tmp_path, "first", "second")
     out = tmp_path / "res"
     # the second study's cases are slow (runner.execution.faults.SLEEP_S each): Ctrl-C lands while its workers,
     # the pool's from the first study, run them
@@ -102,8 +74,8 @@ def test_ctrl_c_in_the_second_study_exits_130_quickly_and_ends_the_shared_worker
     assert proc.returncode == 130, err.decode()
     assert time.monotonic() - sent < 10
     assert b"Traceback" not in err
-    while time.monotonic() < sent + 10 and _group_alive(proc.pid):  # workers and forkserver end with the run
+    while time.monotonic() < sent + 10 and group_alive(proc.pid):  # workers and forkserver end with the run
         time.sleep(0.1)
-    assert not _group_alive(proc.pid)
+    assert not group_alive(proc.pid)
     assert _status(out, "first") == ["ok"] * 4
     assert not (out / "second" / "cases.parquet").exists() or len(_status(out, "second")) < 4
