@@ -20,6 +20,8 @@ from functools import lru_cache
 from typing import Any
 
 MAX_UNIT_CHARS = 64
+# a record's column header "name [unit]" (measured CSV/Parquet records and reference data read it alike)
+NAME_UNIT_HEADER = re.compile(r"\s*(?P<name>.*?)\s*\[(?P<unit>[^\]]*)\]\s*")
 MAX_POWER = 12
 
 _NUMBER = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)(?=[\sA-Za-z_(µμΩ°%]|$)\s*(.*?)\s*$", re.S)

@@ -14,7 +14,6 @@ Conversion is by a factor, which covers every unit of this project (no temperatu
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -23,9 +22,8 @@ import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
 
-from ..units import UnitError, to_si
+from ..units import NAME_UNIT_HEADER, UnitError, to_si
 
-_HEADER = re.compile(r"\s*(?P<name>.*?)\s*\[(?P<unit>[^\]]*)\]\s*")
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,7 +48,7 @@ def read_table(path: str | Path, units: Mapping[str, str] | None = None) -> tupl
         frame = pd.read_csv(path, comment="#", skipinitialspace=True)
         names, found = [], {}
         for header in frame.columns:
-            m = _HEADER.fullmatch(str(header))
+            m = NAME_UNIT_HEADER.fullmatch(str(header))
             name, unit = (m["name"], m["unit"].strip()) if m else (str(header).strip(), "")
             names.append(name)
             found[name] = unit

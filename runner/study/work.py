@@ -23,6 +23,8 @@ from typing import Any
 
 import numpy as np
 
+from ..units import NAME_UNIT_HEADER
+
 
 @dataclass(frozen=True)
 class Work:
@@ -219,7 +221,6 @@ _CSV_TEXT = re.compile(r"[\x20-\x7e\n]*")  # printable ASCII and newlines: no qu
 _CSV_NUMBER = r" *[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)? *"
 # an integer of more digits than pandas is sure to read as int64 (then as the same float as here)
 _LONG_INTEGER = re.compile(r"(?<![\d.eE])\d{16,}(?![\d.eE])")
-_CSV_HEADER = re.compile(r"\s*(?P<name>.*?)\s*\[(?P<unit>[^\]]*)\]\s*")  # as reference_data's header of "name [unit]"
 
 
 def _plain_csv(path: str) -> tuple[dict[str, np.ndarray], dict[str, str]] | None:
@@ -238,7 +239,7 @@ def _plain_csv(path: str) -> tuple[dict[str, np.ndarray], dict[str, str]] | None
     cells = [cell.lstrip(" ") for cell in lines[0].split(",")]
     names, units = [], {}
     for cell in cells:
-        m = _CSV_HEADER.fullmatch(cell)
+        m = NAME_UNIT_HEADER.fullmatch(cell)
         name, unit = (m["name"], m["unit"].strip()) if m else (cell.strip(), "")
         names.append(name)
         units[name] = unit
