@@ -59,7 +59,7 @@ def test_same_results_exit_0_even_when_timings_and_keys_differ(tmp_path, base, c
     report = tmp_path / "elsewhere" / "diff.md"
     assert diff(res, base, "--report", str(report)) == 0
     out = capsys.readouterr().out
-    assert out.startswith("same: 2 studies, 4 case files")
+    assert out.startswith("same: 2 studies, 4 cases")
     assert report.read_text().count("| pass |") == 2
     assert not (res / "diff-report.md").exists()  # nothing is written into the folder checked unless asked
     assert diff(res, base) == 0

@@ -24,7 +24,7 @@ WORDS = {0: "same", 1: "regression", 2: "cannot compare"}
 def write_diff_report(diff: ResultsDiff, path: Path) -> Path:
     """A markdown report of the diff: the verdict, then every column that is not the same."""
     lines = [f"# cjoint diff: {diff.results} against {diff.baseline}", "", diff.summary(), ""]
-    lines += ["| study | verdict | case files |", "|---|---|---|"]
+    lines += ["| study | verdict | cases |", "|---|---|---|"]
     lines += [f"| {s.name} | {s.verdict} | {len(s.cases)} |" for s in diff.studies]
     lines += [f"| {n} | new, not in the baseline | |" for n in diff.new_studies]
     rows = diff.differences()

@@ -160,7 +160,7 @@ class ResultsDiff:
         claims = f", {counted(n_claims, 'claim verdict')}" if n_claims else ""
         new = (f"; {counted(len(self.new_studies), 'new study')} not in the baseline, not compared"
                f"{' (--strict: cannot compare)' if self.strict else ''}" if self.new_studies else "")
-        return (f"{word}: {counted(len(self.studies), 'study')}, {counted(n_cases, 'case file')}{claims} compared "
+        return (f"{word}: {counted(len(self.studies), 'study')}, {counted(n_cases, 'case')}{claims} compared "
                 f"against {self.baseline} (atol {self.tolerances.atol:g}, rtol {self.tolerances.rtol:g}, "
                 f"xtol {self.tolerances.xtol:g}); {counted(len(self.differences()), 'difference')}{new}; "
                 f"{worst_text(self.worst())}")
