@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from bisect import bisect_right
+
 import numpy as np
 
 from fmu_src.model import System, rk4_grid, stack
@@ -35,14 +37,35 @@ def solve_on_grid(rhs, t: np.ndarray, y0: np.ndarray, options: SolverOptions) ->
     (the solver's steps, its dense output at the points of ``t`` each step passed) with the escape test
     |theta| >= theta_bound as plain comparisons after each step instead of an event (solve_ivp's event
     machinery cost ~25 us a step, a fifth of a long LSODA case). The same steps, the same samples, the
-    same escape time (the root of the dense output, found as solve_ivp finds an event's)."""
+    same escape time (the root of the dense output, found as solve_ivp finds an event's).
+
+    The solver calls the right-hand side without scipy's two wrappers (call counting, ``np.asarray``
+    of what already is a float array), Radau is ``LeanRadau`` (scipy's steps without its per-call
+    argument handling) and the dense output is evaluated by its ``_call_impl`` (``__call__`` only checks
+    the argument's shape): the same arithmetic, so the same numbers (tests/test_lean_radau.py)."""
     from scipy.integrate import DOP853, LSODA, RK45  # ~0.5 s to import: not for RK4, nor for reused cases
     from scipy.optimize import brentq
 
-    solver_class = {"dop853": DOP853, "rk45": RK45, "radau": _radau(), "lsoda": LSODA}[options.method]
     bound = options.theta_bound
-    solver = solver_class(float_rhs(rhs), float(t[0]), y0, float(t[-1]), rtol=options.rtol, atol=options.atol)
+    wrapped = float_rhs(rhs)
+
+    def plain(tk, y):
+        return np.asarray(rhs(tk, y.tolist()), dtype=float)
+
+    if options.method == "radau":
+        from .lean_radau import LeanRadau
+
+        solver = LeanRadau(wrapped, float(t[0]), y0, float(t[-1]), plain_fun=plain,
+                           rtol=options.rtol, atol=options.atol)
+    else:
+        solver_class = {"dop853": DOP853, "rk45": RK45, "lsoda": LSODA}[options.method]
+        solver = solver_class(wrapped, float(t[0]), y0, float(t[-1]), rtol=options.rtol, atol=options.atol)
+        if options.method == "lsoda":
+            solver._lsoda_solver.f = plain  # ode.f: what the Fortran loop calls back
+        else:
+            solver.fun = plain  # what rk_step and the dense output's extra stages call
     check_deadline(float(t[0]))
+    grid = t.tolist()
     inside = bound - abs(y0[0])  # solve_ivp's event value g = bound - |theta|: escape where its sign changes
     pieces, done = [], 0
     while True:
@@ -58,9 +81,9 @@ def solve_on_grid(rhs, t: np.ndarray, y0: np.ndarray, options: SolverOptions) ->
             t_esc = brentq(lambda s: bound - abs(sol(s)[0]), solver.t_old, now, xtol=eps, rtol=eps)
             raise DivergenceError(f"|theta| exceeded the bound {bound:g} rad at t = {t_esc:.6g} s")
         inside = g
-        upto = int(np.searchsorted(t, now, side="right"))
+        upto = bisect_right(grid, now)  # np.searchsorted(t, now, side="right") on the list
         if upto > done:
-            pieces.append(solver.dense_output()(t[done:upto]))
+            pieces.append(solver.dense_output()._call_impl(t[done:upto]))
             done = upto
         if solver.status == "finished":
             break
@@ -68,31 +91,6 @@ def solve_on_grid(rhs, t: np.ndarray, y0: np.ndarray, options: SolverOptions) ->
     if not np.all(np.isfinite(states)):
         raise DivergenceError("state became non-finite")
     return states
-
-
-def _radau():
-    """scipy's Radau with its dense LU solves calling LAPACK's getrs directly: ``scipy.linalg.lu_solve``
-    wraps the same call in ~60 us of argument handling (batch dispatch, array-API checks), per solve a
-    Newton iteration does; the same routine on the same arrays, so the same numbers."""
-    from scipy.integrate import Radau
-    from scipy.linalg.lapack import dgetrs, zgetrs
-
-    class DirectLuRadau(Radau):
-        def __init__(self, *args, **kwargs):
-            super().__init__(*args, **kwargs)
-            if isinstance(self.J, np.ndarray):  # dense Jacobian: LU from lu_factor, as Radau keeps it
-                self.solve_lu = _getrs_solve
-
-    def _getrs_solve(lu_piv, b):
-        lu, piv = lu_piv
-        b = np.asarray_chkfinite(b)  # lu_solve's check: a non-finite state fails as it did
-        getrs = zgetrs if np.iscomplexobj(lu) or np.iscomplexobj(b) else dgetrs
-        x, info = getrs(lu, piv, b, overwrite_b=True)
-        if info != 0:
-            raise ValueError(f"illegal value in {-info}th argument of internal getrs")
-        return x
-
-    return DirectLuRadau
 
 
 @register_backend("native")
