@@ -63,6 +63,23 @@ def _solve(getrs, lu_piv, b: np.ndarray) -> np.ndarray:
     return x
 
 
+class _DenseOutput(_r.RadauDenseOutput):
+    """scipy's Radau dense output; the powers of x as two products where scipy tiles x and takes
+    ``cumprod`` (which multiplies the same numbers in the same order)."""
+
+    def _call_impl(self, t):
+        x = (t - self.t_old) / self.h
+        if self.order != 2 or t.ndim != 1:
+            return super()._call_impl(t)
+        p = np.empty((3, x.shape[0]))
+        p[0] = x
+        np.multiply(x, x, out=p[1])
+        np.multiply(p[1], x, out=p[2])
+        y = np.dot(self.Q, p)  # not multiplied by h, as in scipy
+        y += self.y_old[:, None]
+        return y
+
+
 class LeanRadau(Radau):
     """scipy's Radau; ``plain_fun(t, y)`` (optional) is the right-hand side without scipy's wrappers
     (it must return what the wrapped one does: a float array of the state's shape)."""
@@ -236,5 +253,5 @@ class LeanRadau(Radau):
         self.current_jac = current_jac
         self.J = J
         self.t_old = t
-        self.sol = self._compute_dense_output()
+        self.sol = _DenseOutput(t, t_new, y, np.dot(Z.T, _r.P))
         return step_accepted, message

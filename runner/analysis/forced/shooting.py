@@ -39,14 +39,11 @@ def shoot_orbit(joint: PendulumJoint, state: np.ndarray, omega: np.ndarray, step
     lanes = p.shape[1:]
     advance = period_map(joint, omega, steps_per_period, kernels)
     converged = np.zeros(lanes, dtype=bool)
-    mult = np.full(lanes, np.inf)
+    mats = ok = None
     for _ in range(max_iter):
         end, mats = advance(p)
         f = end - p
         ok = np.all(np.isfinite(mats), axis=(1, 2))
-        with np.errstate(invalid="ignore"):
-            mult = np.where(ok, np.max(np.abs(np.linalg.eigvals(np.where(ok[:, None, None], mats, 0.0))), axis=1),
-                            np.inf).reshape(lanes)
         err = np.linalg.norm(scaled_strobe(f[None], omega)[0], axis=0) / scale
         converged = err <= tol
         if np.all(converged | ~np.isfinite(err)):
@@ -54,6 +51,13 @@ def shoot_orbit(joint: PendulumJoint, state: np.ndarray, omega: np.ndarray, step
         jac = np.where(ok[:, None, None], mats - np.eye(2), np.eye(2))
         step = np.linalg.solve(jac, -np.where(ok, f.reshape(2, -1), 0.0).T[..., None])[..., 0].T.reshape(p.shape)
         p = np.where(converged, p, p + step)
+    if mats is None:
+        return p, converged, np.full(lanes, np.inf)
+    # the multipliers of the last iteration's matrices only: those are the ones returned (eigvals of a stack
+    # of 2x2 matrices cost as much as the period's kernel call, so not once per iteration)
+    with np.errstate(invalid="ignore"):
+        mult = np.where(ok, np.max(np.abs(np.linalg.eigvals(np.where(ok[:, None, None], mats, 0.0))), axis=1),
+                        np.inf).reshape(lanes)
     return p, converged, mult
 
 
@@ -65,14 +69,9 @@ def period_map(joint: PendulumJoint, omega: np.ndarray, steps_per_period: int, k
     variational RK4; the two implement one RK4 map and agree to rounding (``use_kernels``).
     """
     if use_kernels(joint, kernels):
-        maps: dict[tuple[int, ...], Callable] = {}  # the joint packed once per lane shape
-
         def advance(p):
             check_deadline(0.0, "forcing phase", "rad")  # the case's time limit, once per period
-            lanes = p.shape[1:]
-            if lanes not in maps:
-                maps[lanes] = compiled_tangent.monodromy_map(joint, lanes, steps_per_period)
-            mono = maps[lanes](p)
+            mono = _monodromy_map(joint, p.shape[1:], steps_per_period)(p)
             return mono.state.reshape(p.shape), np.moveaxis(mono.matrix.reshape(2, 2, -1), -1, 0)
 
         return advance
@@ -87,6 +86,24 @@ def period_map(joint: PendulumJoint, omega: np.ndarray, steps_per_period: int, k
         return z[:2], np.moveaxis(m.reshape(2, 2, -1), -1, 0)
 
     return advance
+
+
+_MAPS: dict[tuple[int, tuple[int, ...], int], tuple[PendulumJoint, Callable]] = {}
+_MAPS_KEPT = 16  # a sweep shoots on a few joints (its branches' lane sets) many times each
+
+
+def _monodromy_map(joint: PendulumJoint, lanes: tuple[int, ...], steps_per_period: int) -> Callable:
+    """``compiled_tangent.monodromy_map`` of this very joint object, prepared once: a sweep's settling calls
+    ``shoot_orbit`` hundreds of times on the same joint and lanes, and the preparation (parameter, coefficient
+    and forcing tables) cost about a third of a one-lane period. Keyed by identity (the joint is a frozen
+    dataclass, kept alive by the entry so its id is not reused); the map is stateless: the same numbers."""
+    key = (id(joint), tuple(lanes), int(steps_per_period))
+    entry = _MAPS.get(key)
+    if entry is None or entry[0] is not joint:
+        if len(_MAPS) >= _MAPS_KEPT:
+            _MAPS.clear()
+        entry = _MAPS[key] = (joint, compiled_tangent.monodromy_map(joint, tuple(lanes), steps_per_period))
+    return entry[1]
 
 
 def shoot_step(case: PendulumJoint, state: np.ndarray, omega: np.ndarray, steps_per_period: int, size: np.ndarray,
