@@ -37,6 +37,26 @@ def zeros_like(x):
     return 0.0 if isinstance(x, float) else np.zeros_like(x, dtype=float)
 
 
+def all_floats(*values) -> bool:
+    """Every value a float: the parameters of a model object that may take the closures below."""
+    for v in values:
+        if not isinstance(v, float):
+            return False
+    return True
+
+
+def on_floats(obj, name: str):
+    """``obj.<name>_on_floats()`` where the object offers it, else the method ``obj.<name>`` itself.
+
+    Why: an adaptive solver calls a right-hand side ~10^5 times per case; through the model objects each
+    call re-reads every parameter, asks ``as_number`` of each argument and recomputes derived numbers
+    (m g l), about half of a ~4 us float call. A ``*_on_floats`` closure holds its parameters as floats,
+    read once, and does the same operations in the same order (so the same numbers); it exists only where
+    every parameter is a float (else the method, which takes floats too)."""
+    make = getattr(obj, f"{name}_on_floats", None)
+    return make() if make is not None else getattr(obj, name)
+
+
 def state(*parts) -> np.ndarray:
     """The derivative vector: ``np.stack(parts)``; for plain numbers one ``np.array`` (same values)."""
     for p in parts:  # a plain loop: all() over a generator cost a tenth of a float rhs call

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .elementwise import as_number, cos, sin
+from .elementwise import all_floats, as_number, cos, sin
 from .errors import require
 from .torque import ArrayLike
 
@@ -31,6 +31,13 @@ class Harmonic:
     def value(self, t: ArrayLike) -> np.ndarray:
         return self.amplitude * cos(self.frequency * as_number(t) + self.phase) + self.offset
 
+    def value_on_floats(self):
+        """``value`` at a float time with the parameters read once (elementwise.on_floats); the same operations."""
+        amplitude, frequency, phase, offset = self.amplitude, self.frequency, self.phase, self.offset
+        if not all_floats(amplitude, frequency, phase, offset):
+            return self.value
+        return lambda t: amplitude * cos(frequency * t + phase) + offset
+
 
 @dataclass(frozen=True)
 class BaseMotion:
@@ -48,6 +55,22 @@ class BaseMotion:
 
     def velocity(self, t: ArrayLike) -> np.ndarray:
         return self.amplitude * self.frequency * cos(self.frequency * as_number(t))
+
+    def angle_on_floats(self):
+        """``angle`` at a float time, parameters read once (elementwise.on_floats)."""
+        amplitude, frequency = self.amplitude, self.frequency
+        if not all_floats(amplitude, frequency):
+            return self.angle
+        return lambda t: amplitude * sin(frequency * t)
+
+    def velocity_on_floats(self):
+        """``velocity`` at a float time: amplitude * frequency * cos(frequency t), the product taken once
+        (it is the first operation of ``velocity`` too)."""
+        amplitude, frequency = self.amplitude, self.frequency
+        if not all_floats(amplitude, frequency):
+            return self.velocity
+        speed = amplitude * frequency
+        return lambda t: speed * cos(frequency * t)
 
     def acceleration(self, t: ArrayLike) -> np.ndarray:
         return -self.amplitude * self.frequency**2 * np.sin(self.frequency * np.asarray(t))

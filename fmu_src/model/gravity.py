@@ -11,7 +11,7 @@ from typing import Literal
 
 import numpy as np
 
-from .elementwise import as_number, sin, zeros_like
+from .elementwise import all_floats, as_number, sin, zeros_like
 from .errors import require
 from .torque import ArrayLike
 
@@ -43,6 +43,17 @@ class Gravity:
         if self.mode == "taylor":
             return self.mgl * (th - th**3 / 6.0)
         return zeros_like(th)
+
+    def torque_on_floats(self):
+        """``torque`` for a float angle with m g l computed once (elementwise.on_floats); the same operations."""
+        mgl = self.mgl
+        if not all_floats(mgl):
+            return self.torque
+        if self.mode == "exact":
+            return lambda th: mgl * sin(th)
+        if self.mode == "taylor":
+            return lambda th: mgl * (th - th**3 / 6.0)
+        return lambda th: 0.0  # zeros_like of a float
 
     def potential(self, theta: ArrayLike) -> np.ndarray:
         th = np.asarray(theta)

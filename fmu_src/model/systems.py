@@ -14,7 +14,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from .elementwise import state
+from .elementwise import all_floats, on_floats, state
 from .errors import require
 from .forcing import BaseMotion, Harmonic
 from .gravity import Gravity
@@ -43,6 +43,12 @@ class System:
         """Derived columns {name: (values, unit)} evaluated along a trajectory."""
         return {}
 
+    def float_rhs(self):
+        """``rhs`` for one case on plain floats (t a float, y a list of floats), as a closure whose parameters
+        are read once (elementwise.on_floats): what the adaptive solvers call. The same operations as
+        ``rhs``, so the same numbers; this default is ``rhs`` itself."""
+        return self.rhs
+
     def _deriv(self, t: np.ndarray, y: np.ndarray) -> np.ndarray:
         """rhs evaluated along a whole trajectory y[:, k] at times t[k]."""
         return self.rhs(t, y)
@@ -66,6 +72,18 @@ class PendulumJoint(System):
         th, om = y[0], y[1]
         acc = (self.forcing.value(t) - self.damping * om - self.gravity.torque(th) - self.torque.torque(th)) / self.inertia
         return state(om, acc)
+
+    def float_rhs(self):
+        force, grav, tau = on_floats(self.forcing, "value"), on_floats(self.gravity, "torque"), on_floats(self.torque, "torque")
+        damping, inertia = self.damping, self.inertia
+        if not all_floats(damping, inertia):
+            return self.rhs
+
+        def rhs(t, y):
+            th, om = y[0], y[1]
+            return state(om, (force(t) - damping * om - grav(th) - tau(th)) / inertia)
+
+        return rhs
 
     def energy(self, y: np.ndarray) -> np.ndarray:
         """Kinetic plus stored energy; conserved when damping and forcing are zero."""
@@ -103,6 +121,20 @@ class BaseExcitation(System):
         rel, rel_v = th - self.base.angle(t), om - self.base.velocity(t)
         acc = -(self.damping * rel_v + self.torque.torque(rel) + self.gravity.torque(th)) / self.inertia
         return state(om, acc)
+
+    def float_rhs(self):
+        angle, velocity = on_floats(self.base, "angle"), on_floats(self.base, "velocity")
+        tau, grav = on_floats(self.torque, "torque"), on_floats(self.gravity, "torque")
+        damping, inertia = self.damping, self.inertia
+        if not all_floats(damping, inertia):
+            return self.rhs
+
+        def rhs(t, y):
+            th, om = y[0], y[1]
+            rel, rel_v = th - angle(t), om - velocity(t)
+            return state(om, -(damping * rel_v + tau(rel) + grav(th)) / inertia)
+
+        return rhs
 
     def outputs(self, t, y):
         th, om = y[0], y[1]
@@ -148,6 +180,19 @@ class SeriesElastic(System):
         acc_p = (joint - self.gravity.torque(thp)) / self.inertia
         return state(omp, acc_p, omm, acc_m)
 
+    def float_rhs(self):
+        tau, motor, grav = on_floats(self.torque, "torque"), on_floats(self.motor_torque, "value"), on_floats(self.gravity, "torque")
+        damping, motor_inertia, inertia = self.damping, self.motor_inertia, self.inertia
+        if not all_floats(damping, motor_inertia, inertia):
+            return self.rhs
+
+        def rhs(t, y):
+            thp, omp, thm, omm = y[0], y[1], y[2], y[3]
+            joint = tau(thm - thp) + damping * (omm - omp)
+            return state(omp, (joint - grav(thp)) / inertia, omm, (motor(t) - joint) / motor_inertia)
+
+        return rhs
+
     def outputs(self, t, y):
         thp, omp, thm, omm = y[0], y[1], y[2], y[3]
         tm = np.broadcast_to(self.motor_torque.value(t), thp.shape).astype(float)
@@ -185,6 +230,18 @@ class SeaErrorEquation(System):
         im, ip = self.motor_inertia, self.inertia
         acc = (ip * self.motor_torque.value(t) - self.damping * (im + ip) * ed - (im + ip) * self.torque.torque(e)) / (im * ip)
         return state(ed, acc)
+
+    def float_rhs(self):
+        motor, tau = on_floats(self.motor_torque, "value"), on_floats(self.torque, "torque")
+        damping, im, ip = self.damping, self.motor_inertia, self.inertia
+        if not all_floats(damping, im, ip):
+            return self.rhs
+
+        def rhs(t, y):
+            e, ed = y[0], y[1]
+            return state(ed, (ip * motor(t) - damping * (im + ip) * ed - (im + ip) * tau(e)) / (im * ip))
+
+        return rhs
 
 
 @dataclass(frozen=True)

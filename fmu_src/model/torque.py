@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .elementwise import as_number
+from .elementwise import all_floats, as_number
 from .errors import require
 
 ArrayLike = Union[float, np.ndarray]
@@ -46,6 +46,13 @@ class PolynomialTorque:
     def torque(self, delta: ArrayLike) -> np.ndarray:
         d = as_number(delta)
         return self.a * d + self.y * d**3
+
+    def torque_on_floats(self):
+        """``torque`` for a float deflection with a, y read once (elementwise.on_floats); the same operations."""
+        if not all_floats(self.a, self.y):
+            return self.torque
+        a, y = self.a, self.y
+        return lambda d: a * d + y * d**3
 
     def stiffness(self, delta: ArrayLike) -> np.ndarray:
         d = np.asarray(delta)

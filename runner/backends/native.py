@@ -23,7 +23,7 @@ def integrate_states(system: System, initial: np.ndarray, t: np.ndarray,
         states = rk4_grid(system.rhs, t, y0, step,
                           check=lambda tk, y: check_finite(tk, y, options.theta_bound))
         return np.moveaxis(states, 0, 1)
-    return solve_on_grid(system.rhs, t, y0, options)
+    return solve_on_grid(system.rhs, t, y0, options, on_floats=system.float_rhs())
 
 
 def float_rhs(rhs):
@@ -32,7 +32,7 @@ def float_rhs(rhs):
     return lambda t, y: rhs(t, y.tolist())
 
 
-def solve_on_grid(rhs, t: np.ndarray, y0: np.ndarray, options: SolverOptions) -> np.ndarray:
+def solve_on_grid(rhs, t: np.ndarray, y0: np.ndarray, options: SolverOptions, on_floats=None) -> np.ndarray:
     """States (n_state, len(t)) from scipy's adaptive solver ``options.method``: the loop of ``solve_ivp``
     (the solver's steps, its dense output at the points of ``t`` each step passed) with the escape test
     |theta| >= theta_bound as plain comparisons after each step instead of an event (solve_ivp's event
@@ -42,15 +42,21 @@ def solve_on_grid(rhs, t: np.ndarray, y0: np.ndarray, options: SolverOptions) ->
     The solver calls the right-hand side without scipy's two wrappers (call counting, ``np.asarray``
     of what already is a float array), Radau is ``LeanRadau`` (scipy's steps without its per-call
     argument handling) and the dense output is evaluated by its ``_call_impl`` (``__call__`` only checks
-    the argument's shape): the same arithmetic, so the same numbers (tests/test_lean_radau.py)."""
+    the argument's shape): the same arithmetic, so the same numbers (tests/test_lean_radau.py).
+    ``on_floats`` (``System.float_rhs()``) is ``rhs`` for a list of floats with the model's parameters read
+    once: it is what the solver's steps call, where given (the same numbers, tests/test_model_floats.py)."""
     from scipy.integrate import DOP853, LSODA, RK45  # ~0.5 s to import: not for RK4, nor for reused cases
     from scipy.optimize import brentq
 
     bound = options.theta_bound
     wrapped = float_rhs(rhs)
 
-    def plain(tk, y):
-        return np.asarray(rhs(tk, y.tolist()), dtype=float)
+    if on_floats is not None:
+        def plain(tk, y):
+            return on_floats(tk, y.tolist())  # the model's state(): a float array
+    else:
+        def plain(tk, y):
+            return np.asarray(rhs(tk, y.tolist()), dtype=float)
 
     if options.method == "radau":
         from .lean_radau import LeanRadau

@@ -20,6 +20,7 @@ native loops themselves.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -163,21 +164,24 @@ class FmuLanes:
             span = TWO_PI / lane.omega / per_period  # one communication step
             t0 = lane.time
             step = self.instance.stepper(("theta", "omega"))
+            rows, escape = [], self.escape  # the samples as Python lists, into `out` once: ~1 us a step less
             for k in range(1, n_out):
                 try:
                     y = step(t0 + (k - 1) * span, span)
                 except FmuCallError as exc:
                     if not any("non-finite" in m for m in exc.messages):
                         raise
-                    y = [np.nan, np.nan]
-                if not (np.isfinite(y[0]) and np.isfinite(y[1])) or abs(y[0]) > self.escape:
+                    y = [math.nan, math.nan]
+                if not (math.isfinite(y[0]) and math.isfinite(y[1])) or abs(y[0]) > escape:
                     out[k:, :, j] = np.nan
                     lane.alive, lane.y, self._current = False, np.full(2, np.nan), None
                     break
-                out[k, :, j] = y
+                rows.append(y)
                 if k % per_period == 0:
                     check_deadline(t0 + k * span)
-            else:
+            if rows:
+                out[1:1 + len(rows), :, j] = rows
+            if lane.alive:
                 lane.y = out[-1, :, j].copy()
             lane.time = t0 + (n_out - 1) * span
         tau = tau0 + TWO_PI / per_period * np.arange(n_out)
