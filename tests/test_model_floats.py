@@ -118,3 +118,50 @@ def test_solver_loop_stops_where_solve_ivp_sees_the_escape():
     assert theirs.status == 1
     with pytest.raises(DivergenceError, match=f"at t = {theirs.t_events[0][0]:.6g} s"):
         solve_on_grid(system.rhs, t, y0, options)
+
+
+@pytest.mark.parametrize("name", sorted(SYSTEMS))
+def test_float_rhs_closure_is_rhs_on_floats_bitwise(name):
+    """System.float_rhs() (parameters read once) does the float path's operations: the same bits."""
+    system = SYSTEMS[name]
+    fast = system.float_rhs()
+    if not isinstance(system, ParallelElastic):  # the configurations the solvers run have their closure
+        assert fast is not system.rhs
+    rng = np.random.default_rng(zlib.crc32(name.encode()) + 1)
+    for k in range(200):
+        y = rng.uniform(-1.2, 1.2, len(system.state_names)).tolist()
+        t = float(rng.uniform(0.0, 40.0))
+        np.testing.assert_array_equal(fast(t, y), system.rhs(t, y))
+    blown = [math.inf] + [0.0] * (len(system.state_names) - 1)  # a blown-up state: what the float path does
+    outcomes = []
+    for f in (fast, system.rhs):
+        try:
+            outcomes.append(np.asarray(f(1.0, blown)))
+        except ValueError as exc:  # the cable law's float path on an infinite angle (math.sin)
+            outcomes.append(str(exc))
+    if isinstance(outcomes[0], str):
+        assert outcomes[0] == outcomes[1]
+    else:
+        np.testing.assert_array_equal(outcomes[0], outcomes[1])
+
+
+def test_float_rhs_falls_back_to_rhs_for_array_parameters():
+    system = PendulumJoint(np.array([0.0075, 0.008]), 0.02, LAWS["polynomial"], GRAVITIES["exact"])
+    assert system.float_rhs() == system.rhs
+    law = PolynomialTorque(np.array([1.0, 2.0]), 0.5)
+    assert law.torque_on_floats() == law.torque
+
+
+@pytest.mark.parametrize("name", ["pendulum-polynomial-exact", "base-cable-taylor", "sea-softening-exact",
+                                  "error-polynomial"])
+@pytest.mark.parametrize("method", ["dop853", "lsoda", "radau"])
+def test_solver_loop_on_the_closure_reproduces_solve_ivp(name, method):
+    system = SYSTEMS[name]
+    n = len(system.state_names)
+    t = np.linspace(0.0, 4.0, 401)
+    y0 = np.array([0.4, 0.0, 0.1, 0.0][:n])
+    options = SolverOptions(method=method, rtol=1e-8, atol=1e-10)
+    ours = solve_on_grid(system.rhs, t, y0, options, on_floats=system.float_rhs())
+    scipy_name = {"dop853": "DOP853", "lsoda": "LSODA", "radau": "Radau"}[method]
+    theirs = solve_ivp(system.rhs, (0.0, 4.0), y0, method=scipy_name, t_eval=t, rtol=1e-8, atol=1e-10)
+    np.testing.assert_array_equal(ours, theirs.y)
