@@ -127,14 +127,16 @@ def _positive_real_roots(coeffs: np.ndarray, roots: np.ndarray | None = None) ->
     whole curve's at once). The polishing runs on plain floats (Horner, what ``np.polyval`` computes,
     in the same order): called once per frequency of a curve, numpy's per-call overhead was most of a
     sweep's HBM time."""
-    coeffs = np.trim_zeros(np.asarray(coeffs, dtype=float), "f")
+    coeffs = np.asarray(coeffs, dtype=float)
+    if coeffs.size and coeffs[0] == 0:  # np.trim_zeros only where there is a zero to trim (~50 us a call)
+        coeffs = np.trim_zeros(coeffs, "f")
     if roots is None:
         roots = np.roots(coeffs)
     scale = np.maximum(1.0, np.abs(roots))
     cand = np.real(roots[np.abs(np.imag(roots)) <= 1e-7 * scale]).tolist()
     c = coeffs.tolist()
     n = len(c) - 1
-    dc = (coeffs[:-1] * np.arange(n, 0, -1)).tolist()  # np.polyder's coefficients
+    dc = [c[i] * (n - i) for i in range(n)]  # np.polyder's coefficients (the same float products)
 
     def horner(p: list[float], x: float) -> float:
         y = 0.0
@@ -152,8 +154,9 @@ def _positive_real_roots(coeffs: np.ndarray, roots: np.ndarray | None = None) ->
             r = r - horner(c, r) / d
         if r > 0 and abs(horner(c, r)) <= 1e-9 * max(1.0, size * max(1.0, r) ** n):
             out.append(r)
-    out = np.unique(np.round(np.sort(out), 14))
-    return np.asarray(out, dtype=float)
+    # np.unique(np.round(np.sort(out), 14)): rounding keeps the order, so equal neighbours are the repeats
+    rounded = np.round(np.sort(np.asarray(out, dtype=float)), 14).tolist()
+    return np.asarray([v for i, v in enumerate(rounded) if i == 0 or v != rounded[i - 1]], dtype=float)
 
 
 def amplitudes(co: DuffingCoefficients, omega: float) -> np.ndarray:

@@ -75,13 +75,13 @@ class HarmonicBalance:
         E[..., 2::2] = np.sin(tau[..., None] * k)
         return E
 
-    def residual(self, z: np.ndarray, w: float) -> np.ndarray:
-        x = self.E @ z
+    def residual(self, z: np.ndarray, w: float, x: np.ndarray | None = None) -> np.ndarray:
+        x = self.E @ z if x is None else x
         return (w * w) * (self.D2 @ z) + self.B0 * w * (self.D @ z) + self.P @ restoring(self.joint, x) - self.F
 
-    def jacobian(self, z: np.ndarray, w: float) -> tuple[np.ndarray, np.ndarray]:
-        """(dR/dz, dR/dw)."""
-        x = self.E @ z
+    def jacobian(self, z: np.ndarray, w: float, x: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(dR/dz, dR/dw); ``x``: ``E @ z`` where the caller has it (a Newton step's residual computed it)."""
+        x = self.E @ z if x is None else x
         jz = (w * w) * self.D2 + self.B0 * w * self.D + self.P @ (tangent_stiffness(self.joint, x)[:, None] * self.E)
         jw = 2.0 * w * (self.D2 @ z) + self.B0 * (self.D @ z)
         return jz, jw
@@ -103,7 +103,8 @@ class HarmonicBalance:
         if guess is not None:
             z = np.array(guess, dtype=float)
             for _ in range(max_iter):
-                step = np.linalg.solve(self.jacobian(z, w)[0], -self.residual(z, w))
+                x = self.E @ z
+                step = np.linalg.solve(self.jacobian(z, w, x)[0], -self.residual(z, w, x))
                 z = z + step
                 if not np.all(np.isfinite(z)):
                     break
@@ -291,10 +292,12 @@ def _restart(hb: HarmonicBalance, w: float, guess: np.ndarray | None, heading: f
     return None
 
 
-def _augmented_jacobian(hb: HarmonicBalance, Y: np.ndarray, scale: np.ndarray) -> np.ndarray:
-    X = Y * scale
-    jz, jw = hb.jacobian(X[:-1], X[-1])
-    return np.column_stack([jz, jw]) * scale  # d R / d Y (scaled unknowns)
+def _augmented_jacobian(hb: HarmonicBalance, Y: np.ndarray, scale: np.ndarray, X: np.ndarray | None = None,
+                        x: np.ndarray | None = None) -> np.ndarray:
+    """d R / d Y (scaled unknowns); ``X = Y * scale`` and ``x = E @ X[:-1]`` where the caller has them."""
+    X = Y * scale if X is None else X
+    jz, jw = hb.jacobian(X[:-1], X[-1], x)
+    return np.column_stack([jz, jw]) * scale
 
 
 def _tangent(hb, Y, scale, previous, direction) -> np.ndarray:
@@ -310,8 +313,9 @@ def _correct(hb, Y_pred, tangent, scale, tol, max_iter: int = 10):
     Y = Y_pred.copy()
     for it in range(1, max_iter + 1):
         X = Y * scale
-        r = np.concatenate([hb.residual(X[:-1], X[-1]), [tangent @ (Y - Y_pred)]])
-        J = np.vstack([_augmented_jacobian(hb, Y, scale), tangent])
+        x = hb.E @ X[:-1]  # the signal, once for the residual and the Jacobian (each computed it)
+        r = np.concatenate([hb.residual(X[:-1], X[-1], x), [tangent @ (Y - Y_pred)]])
+        J = np.vstack([_augmented_jacobian(hb, Y, scale, X, x), tangent])
         try:
             step = np.linalg.solve(J, -r)
         except np.linalg.LinAlgError:
