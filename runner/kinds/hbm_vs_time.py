@@ -206,7 +206,11 @@ class HbmVsTime(Kind):
         last = slice(len(tau) - 1 - spp, len(tau) - 1)
         guess = np.linalg.lstsq(hb.basis(tau[last]), y[last, 0], rcond=None)[0]
         z = hb.solve(omega, guess)
-        theta_h = hb.basis(tau) @ z
+        keep = _stored_samples(len(tau), start, spp)  # the samples stored; the measured periods among them
+        # the balance's signal only where it is stored or measured: the basis of a whole run (up to ~10^5
+        # samples x 23 harmonics' cos and sin) cost a tenth of a case; each row is the same either way
+        theta_h = np.full(len(tau), np.nan)
+        theta_h[keep] = hb.basis(tau[keep]) @ z
         stable_h = bool(np.max(np.abs(hb.floquet_multipliers(z[None], np.array([omega])))) < 1.0)
         sig = hb.signal(z, 4 * spp)  # one period, endpoint excluded: close it to measure it as a circle
         amp_h = float(half_peak_to_peak(np.append(sig, sig[:1]), periodic=True))  # the integration's measure
@@ -248,5 +252,4 @@ class HbmVsTime(Kind):
         s.put("transient_time", float(skip * TWO_PI / omega), "s")
         s.put("settled", bool(settled))
         s.put("measure_start_time", float(t[start]), "s")
-        keep = _stored_samples(len(t), start, spp)
         return CaseResult.of(Trajectory(t[keep], {k: v[keep] for k, v in columns.items()}, units), s)
