@@ -10,6 +10,11 @@ checkouts (old, new, old, new ...) in fresh processes, so both see the same mach
 is checked out with `git worktree add --detach` into a temporary folder (its numba cache is cold in
 round 1: that round's first pass pays compiles, later rounds' do not). Prints per study the min and
 median of the warm and first passes, both sides, their ratio, the sums, and the load.
+
+``--cpu`` prints the warm pass's CPU time of the process (``time.process_time``) beside its wall time:
+on a shared machine (load above the core count) wall time mostly measures the other users, while the
+main job is bound by the CPU its cases take. ``--warm-repeats N`` times the warm pass N times per round
+(min taken), so a round of a few short studies is less at the mercy of one busy moment.
 """
 
 from __future__ import annotations
@@ -29,8 +34,9 @@ from _common import ROOT, machine
 BATCH = 32  # runner.execution.worker.BATCH
 
 
-def measure(names: list[str]) -> dict[str, list[float]]:
-    """{study: [first pass s, warm pass s]} for the checkout in the working directory (a fresh process)."""
+def measure(names: list[str], warm_repeats: int = 1) -> dict[str, list[float]]:
+    """{study: [first pass s, warm pass s, first pass CPU s, warm pass CPU s]} for the checkout in the
+    working directory (a fresh process); the warm pass is the fastest of ``warm_repeats``."""
     sys.path.insert(0, os.getcwd())  # before _common's ROOT: the side measured, not this checkout
     from runner.kinds import get_kind
     from runner.study.load import load_study
@@ -48,17 +54,20 @@ def measure(names: list[str]) -> dict[str, list[float]]:
         study = load_study(Path("studies/thesis") / f"{name}.yaml")
         kind = get_kind(study.kind)
         cases = [kind.Study.model_validate(c.model_dump(mode="json")) for c in study.cases]
-        out[name] = []
-        for _ in range(2):
-            start = time.perf_counter()
+        walls, cpus = [], []
+        for _ in range(1 + max(1, warm_repeats)):
+            start, cpu = time.perf_counter(), time.process_time()
             run(kind, cases)
-            out[name].append(time.perf_counter() - start)
+            walls.append(time.perf_counter() - start)
+            cpus.append(time.process_time() - cpu)
+        out[name] = [walls[0], min(walls[1:]), cpus[0], min(cpus[1:])]
     return out
 
 
-def run_side(source: Path, names: list[str]) -> dict[str, list[float]]:
+def run_side(source: Path, names: list[str], warm_repeats: int = 1) -> dict[str, list[float]]:
     env = {**os.environ, "PYTHONPATH": str(source)}
-    done = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--measure", ",".join(names)],
+    done = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--measure", ",".join(names),
+                           "--warm-repeats", str(warm_repeats)],
                           cwd=source, env=env, check=True, capture_output=True, text=True)
     return json.loads(done.stdout.strip().splitlines()[-1])
 
@@ -71,10 +80,12 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--old-source", default=None,
                         help="an existing checkout of REV to run as the old side (its numba cache warm) instead of a "
                              "fresh worktree")
+    parser.add_argument("--cpu", action="store_true", help="also print the warm passes' CPU time and its ratio")
+    parser.add_argument("--warm-repeats", type=int, default=1, help="warm passes per round (the fastest counts)")
     parser.add_argument("--measure", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.measure is not None:
-        print(json.dumps(measure(args.measure.split(","))))
+        print(json.dumps(measure(args.measure.split(","), args.warm_repeats)))
         return 0
     names = (args.studies.split(",") if args.studies
              else sorted(p.stem for p in (ROOT / "studies/thesis").glob("*.yaml")))
@@ -88,7 +99,8 @@ def main(argv: list[str]) -> int:
             for k in range(args.rounds):
                 for side, source in (("old", old), ("new", ROOT)):
                     load = os.getloadavg()[0]
-                    got = run_side(source, [n for n in names if (source / "studies/thesis" / f"{n}.yaml").exists()])
+                    got = run_side(source, [n for n in names if (source / "studies/thesis" / f"{n}.yaml").exists()],
+                                   args.warm_repeats)
                     times[side].append(got)
                     print(f"round {k + 1} {side}: warm sum {sum(v[1] for v in got.values()):.1f} s, first sum "
                           f"{sum(v[0] for v in got.values()):.1f} s (load {load:.2f} .. {os.getloadavg()[0]:.2f})",
@@ -113,6 +125,18 @@ def main(argv: list[str]) -> int:
               f"{of:13.2f} {nf:13.2f}")
     print(f"{'sum of medians':48s} {'':8s} {totals['ow']:8.2f} {'':8s} {totals['nw']:8.2f} "
           f"{totals['nw'] / totals['ow']:6.2f} {totals['of']:13.2f} {totals['nf']:13.2f}")
+    if args.cpu:
+        print(f"\nwarm pass, CPU time of the process [s]\n{'study':48s} {'old min/med':>17s} {'new min/med':>17s} "
+              f"{'ratio min':>9s} {'ratio med':>9s}")
+        sums = [0.0, 0.0, 0.0, 0.0]  # old min, old median, new min, new median
+        for name in names:
+            (oc, ocm), (nc, ncm) = stats("old", name, 3), stats("new", name, 3)
+            if oc != oc or nc != nc:
+                continue
+            sums = [a + b for a, b in zip(sums, (oc, ocm, nc, ncm))]
+            print(f"{name:48s} {oc:8.2f}/{ocm:8.2f} {nc:8.2f}/{ncm:8.2f} {nc / oc:9.2f} {ncm / ocm:9.2f}")
+        print(f"{'sums':48s} {sums[0]:8.2f}/{sums[1]:8.2f} {sums[2]:8.2f}/{sums[3]:8.2f} "
+              f"{sums[2] / sums[0]:9.2f} {sums[3] / sums[1]:9.2f}")
     return 0
 
 
