@@ -132,17 +132,9 @@ def test_float_rhs_closure_is_rhs_on_floats_bitwise(name):
         y = rng.uniform(-1.2, 1.2, len(system.state_names)).tolist()
         t = float(rng.uniform(0.0, 40.0))
         np.testing.assert_array_equal(fast(t, y), system.rhs(t, y))
-    blown = [math.inf] + [0.0] * (len(system.state_names) - 1)  # a blown-up state: what the float path does
-    outcomes = []
-    for f in (fast, system.rhs):
-        try:
-            outcomes.append(np.asarray(f(1.0, blown)))
-        except ValueError as exc:  # the cable law's float path on an infinite angle (math.sin)
-            outcomes.append(str(exc))
-    if isinstance(outcomes[0], str):
-        assert outcomes[0] == outcomes[1]
-    else:
-        np.testing.assert_array_equal(outcomes[0], outcomes[1])
+    blown = [math.inf] + [0.0] * (len(system.state_names) - 1)  # a blown-up state: NaN/inf as on arrays
+    np.testing.assert_array_equal(np.asarray(fast(1.0, blown)), np.asarray(system.rhs(1.0, blown)))
+    np.testing.assert_array_equal(np.asarray(system.rhs(1.0, blown)), system.rhs(1.0, np.array(blown)))
 
 
 def test_float_rhs_falls_back_to_rhs_for_array_parameters():
@@ -165,3 +157,11 @@ def test_solver_loop_on_the_closure_reproduces_solve_ivp(name, method):
     scipy_name = {"dop853": "DOP853", "lsoda": "LSODA", "radau": "Radau"}[method]
     theirs = solve_ivp(system.rhs, (0.0, 4.0), y0, method=scipy_name, t_eval=t, rtol=1e-8, atol=1e-10)
     np.testing.assert_array_equal(ours, theirs.y)
+
+
+@pytest.mark.parametrize("angle", [math.inf, -math.inf, math.nan])
+def test_cable_torque_of_a_non_finite_float_is_nan_like_the_array_path(angle):
+    """A blown-up angle gives NaN torque on one float as on an array (math.sin(inf) would raise)."""
+    law = LAWS["cable"]
+    assert math.isnan(float(law.torque(angle)))
+    assert np.isnan(law.torque(np.array([angle]))).all()

@@ -180,7 +180,8 @@ class CableTorque:
 
     def torque(self, delta: ArrayLike) -> np.ndarray:
         g = self.geometry
-        if isinstance(delta, float) and self._scalar_law:  # one number: the float path (analytic slope)
+        # one finite number: the float path (analytic slope); math.sin raises on inf where the array path gives NaN
+        if isinstance(delta, float) and math.isfinite(delta) and self._scalar_law:
             length, j1 = cable_length_and_slope(delta, g.l3, g.lam, g.lam1)
             return (self.N**2 * self.k * (length - g.rest_length) + self.N * self.F0) * j1
         j1 = g.jacobian(delta)
