@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import itertools
 import math
 from typing import Any
@@ -99,21 +98,25 @@ def sweep_points(sweep: SweepSpec | None, max_cases: int | None = None) -> list[
 
 
 def set_path(data: dict[str, Any], dotted: str, value: Any) -> dict[str, Any]:
-    """A deep copy of ``data`` with ``dotted`` (a.b.c) set to ``value``, creating mappings as needed."""
-    out = copy.deepcopy(data)
+    """A copy of ``data`` with ``dotted`` (a.b.c) set to ``value``, creating mappings as needed.
+
+    Only the mappings on the path are copied; everything else is shared with ``data``, which stays as it was
+    (nothing downstream mutates a study's data: validation builds new objects). A deep copy per case had
+    been most of a 10,000-case sweep's expansion time."""
+    out = dict(data)
     node = out
     parts = dotted.split(".")
     for part in parts[:-1]:
         child = node.get(part)
-        if not isinstance(child, dict):
-            child = {}
-            node[part] = child
+        child = dict(child) if isinstance(child, dict) else {}
+        node[part] = child
         node = child
     node[parts[-1]] = value
     return out
 
 
 def apply_points(base: dict[str, Any], point: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with every dotted path of ``point`` set (``set_path``); ``base`` itself is left unchanged."""
     out = base
     for dotted, value in point.items():
         out = set_path(out, dotted, value)

@@ -12,9 +12,11 @@ others has the same columns in every row.
 from __future__ import annotations
 
 import enum
+import functools
 import types
 import typing
-from typing import Annotated, Any, Iterator, Literal, Union
+from dataclasses import dataclass
+from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel
 
@@ -27,11 +29,10 @@ def flatten(model: BaseModel, prefix: str = "") -> tuple[dict[str, Any], dict[st
     """(column -> value, column -> SI unit) of a case's parameters; lists as lists, unset values as None."""
     values: dict[str, Any] = {}
     units: dict[str, str] = {}
-    for key, value, info, _ in _leaves(type(model), model, prefix):
+    for key, value, field in _leaves(model, prefix):
         values[key] = list(value) if isinstance(value, tuple) else value
-        unit = unit_of(info) or _item_unit(info.annotation)
-        if unit:
-            units[key] = unit
+        if field.unit:
+            units[key] = field.unit
     return values, units
 
 
@@ -43,30 +44,59 @@ def column_types(cases: typing.Iterable[BaseModel]) -> dict[str, Any]:
     import pyarrow as pa  # imported here: `cjoint --help` and the workers do not need it
 
     out: dict[str, Any] = {}
+    seen: set[str] = set()
     for case in cases:
-        for key, _, _, annotation in _leaves(type(case), case, ""):
-            if key not in out:
-                arrow = _arrow_type(annotation, pa)
+        for key, _, field in _leaves(case, ""):
+            if key not in seen:
+                seen.add(key)
+                arrow = _arrow_type(field.annotation, pa)
                 if arrow is not None:
                     out[key] = arrow
     return out
 
 
-def _leaves(cls: type[BaseModel], model: BaseModel | None, prefix: str) -> Iterator[tuple[str, Any, Any, Any]]:
-    """(column, value, field info, annotation) of every leaf field; ``model`` None: an unset sub-model."""
-    for name, info in cls.model_fields.items():
-        if not prefix and name in SKIP:
-            continue
-        value = getattr(model, name) if model is not None else None
-        key = f"{prefix}{name}"
-        if isinstance(value, BaseModel):
-            yield from _leaves(type(value), value, key + ".")
-            continue
-        sub = _only_model(info.annotation) if value is None else None
-        if sub is not None:  # an unset optional sub-model: its fields, unset
-            yield from _leaves(sub, None, key + ".")
+@dataclass(frozen=True)
+class _Field:
+    """What a model field's class alone tells about its column: computed once per class (``_fields``), so
+    flattening 10,000 sweep cases walks their values only, not their annotations again."""
+
+    name: str
+    annotation: Any
+    unit: str | None  # its SI unit, or its list items' unit
+    sub: type[BaseModel] | None  # the sub-model of an optional ``Model | None`` field (its columns when unset)
+
+
+@functools.lru_cache(maxsize=None)
+def _fields(cls: type[BaseModel], top: bool) -> tuple[_Field, ...]:
+    return tuple(_Field(name, info.annotation, unit_of(info) or _item_unit(info.annotation), _only_model(info.annotation))
+                 for name, info in cls.model_fields.items() if not (top and name in SKIP))
+
+
+@functools.lru_cache(maxsize=None)
+def _is_model(cls: type) -> bool:
+    """isinstance(value, BaseModel) by the value's class, cached: pydantic's ABC metaclass makes the plain check slow."""
+    return issubclass(cls, BaseModel)
+
+
+def _leaves(model: BaseModel, prefix: str) -> list[tuple[str, Any, _Field]]:
+    """(column, value, field) of every leaf field of ``model``."""
+    out: list[tuple[str, Any, _Field]] = []
+    _collect(type(model), model, prefix, not prefix, out)
+    return out
+
+
+def _collect(cls: type[BaseModel], model: BaseModel | None, prefix: str, top: bool,
+             out: list[tuple[str, Any, _Field]]) -> None:
+    """Append the leaves of ``model`` (None: an unset sub-model, whose fields are all unset) to ``out``."""
+    for field in _fields(cls, top):
+        value = getattr(model, field.name) if model is not None else None
+        key = prefix + field.name
+        if _is_model(type(value)):
+            _collect(type(value), value, key + ".", False, out)
+        elif value is None and field.sub is not None:  # an unset optional sub-model: its fields, unset
+            _collect(field.sub, None, key + ".", False, out)
         else:
-            yield key, value, info, info.annotation
+            out.append((key, value, field))
 
 
 def _strip(annotation: Any) -> Any:
