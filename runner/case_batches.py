@@ -138,12 +138,22 @@ def _uniform_batch(order: Sequence[CaseOutput], generation: int, meta_key: bytes
     case_ids = np.repeat(np.array([o.index for o in order], np.int64), lengths)
     table = pa.Table.from_arrays([pa.array(arrays[n]) for n in names] + [pa.array(case_ids)],
                                  schema=pa.schema([*fields, pa.field(CASE_COLUMN, pa.int64())]))
+    heads = [_column_head(n, arrays[n].dtype) for n in names]  # the same for every case of the batch
     cases, start = {}, 0
     for o, rows in zip(order, lengths):
+        h = hashlib.sha256()
+        for n, head in zip(names, heads):
+            h.update(head)
+            h.update(arrays[n][start:start + rows].tobytes())  # a slice of a contiguous 1-D array: contiguous
         cases[str(o.index)] = {**o.meta, "case": o.index, "columns": names, "rows": [start, rows],
-                               "digest": array_digest({n: arrays[n][start:start + rows] for n in names})}
+                               "digest": h.hexdigest()}
         start += rows
     return _with_footer(table, generation, cases, meta_key)
+
+
+def _column_head(name: str, dtype: np.dtype) -> bytes:
+    """What ``table_digest`` hashes before a column's values: its name and Arrow type."""
+    return json.dumps([name, str(pa.from_numpy_dtype(dtype))]).encode()
 
 
 def array_digest(columns: dict[str, np.ndarray]) -> str:
@@ -151,7 +161,7 @@ def array_digest(columns: dict[str, np.ndarray]) -> str:
     a NaN is a value in Arrow made from numpy), without building the table."""
     h = hashlib.sha256()
     for name, values in columns.items():
-        h.update(json.dumps([name, str(pa.from_numpy_dtype(values.dtype))]).encode())
+        h.update(_column_head(name, values.dtype))
         h.update(np.ascontiguousarray(values).tobytes())
     return h.hexdigest()
 

@@ -99,6 +99,10 @@ def _handle(args) -> int:
                                   "verdicts.json, which --no-report does not write" + (
                                       " (with a URL --out the baseline is taken from the local copy, which "
                                       "--no-report leaves out)" if remote else "") + ": drop --no-report")])
+    if args.executor == "local":  # its imports overlap the validation and planning below (fixed cost, issue 14)
+        from ..execution.local_pool import start_forkserver
+
+        start_forkserver()
     local = None if not remote or args.no_report else (args.report_dir or default_report_dir(args.out))
     overrides = dict(parse_override(o) for o in args.overrides)
     studies = load_checked_studies(args.targets, overrides, args.backend, args.reference, args.out, local)

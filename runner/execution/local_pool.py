@@ -28,6 +28,14 @@ def forkserver_context():
     parent; imports paid once per process, not once per worker and study). The server and its
     workers ignore Ctrl-C: the server is started here with it ignored (a Ctrl-C during its imports
     printed their traceback), and ``worker_signals`` keeps it so if another caller started it."""
+    ctx = start_forkserver()
+    _wait_until_ready(ctx)
+    return ctx
+
+
+def start_forkserver():
+    """Start the forkserver and its imports without waiting for them (``forkserver_context`` waits): a run
+    calls this first, so the server imports on the second core while the run validates and plans."""
     import multiprocessing as mp
     from multiprocessing import forkserver
 
@@ -38,7 +46,6 @@ def forkserver_context():
     with ignoring_interrupts():
         forkserver.ensure_running()
     _stop_at_exit(getattr(forkserver._forkserver, "_forkserver_pid", None))
-    _wait_until_ready(ctx)
     return ctx
 
 

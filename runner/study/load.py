@@ -108,14 +108,13 @@ def _validate_cases(path: Path, raw: dict, lines: dict, overrides: dict[str, Any
     cases, problems = [], []
     for index, point in enumerate(points):
         case_data = apply_points(base, point)
-        shown = clip(", ".join(f"{k}={shown_value(v)}" for k, v in point.items()), 100)
         try:
             cases.append(adapter.validate_python(case_data, context=context))
         except ValidationError as exc:
             problems.extend(problems_of(exc, path, lines, case_data, overrides,
-                                        context=f"sweep case {index} ({shown}): ", point_lines=point_lines))
+                                        context=_case_context(index, point), point_lines=point_lines))
         else:
-            problems.extend(_work_problems(cases[-1], path, lines, limits, f"sweep case {index} ({shown}): "
+            problems.extend(_work_problems(cases[-1], path, lines, limits, lambda: _case_context(index, point)
                                            if point else "", point_lines))
             if len(problems) >= MAX_PROBLEMS:
                 problems = problems[:MAX_PROBLEMS]
@@ -127,13 +126,21 @@ def _validate_cases(path: Path, raw: dict, lines: dict, overrides: dict[str, Any
     return Study(path=path, raw=data, spec=spec, cases=cases, points=points, content_hash=digest, overrides=overrides)
 
 
-def _work_problems(case: BaseModel, path: Path, lines: dict, limits: Limits, context: str,
+def _case_context(index: int, point: dict[str, Any]) -> str:
+    """How a problem names a sweep case: its index and swept values."""
+    shown = clip(", ".join(f"{k}={shown_value(v)}" for k, v in point.items()), 100)
+    return f"sweep case {index} ({shown}): "
+
+
+def _work_problems(case: BaseModel, path: Path, lines: dict, limits: Limits, context_of,
                    point_lines: dict[str, int]) -> list[Problem]:
-    """The case refused when its estimated work (runner.study.work) passes the step cap."""
+    """The case refused when its estimated work (runner.study.work) passes the step cap (``context_of()``:
+    how the problem names the case, made only for a refused case)."""
     found = excess(case, limits.max_steps)
     if found is None:
         return []
     work, message = found
+    context = context_of()
     dotted = ".".join(work.where)
     swept = [n for key, n in point_lines.items() if n and context and key.split(".")[0] == work.where[0]]
     line = (swept or [n for n in point_lines.values() if n and context] or [line_of(lines, work.where)])[0]
