@@ -87,6 +87,8 @@ class StudyStore:
 
     # caches of what this object read of the folder (class attributes, not dataclass fields: no annotation)
     _index = None  # the case index (``case_index``)
+    _index_stamps = None  # what the case files were when it was read (``_stamps``)
+    _schemas = None  # path -> the schema (or its read error) of each case file, read with the index
     _held = None  # (file name, table) of the batch file read last: readers of cases in a row read it once
     unreadable = ()  # names of case files whose footer could not be read (at the last ``case_index``)
 
@@ -96,7 +98,7 @@ class StudyStore:
 
     def _forget(self) -> None:
         """Drop what this object cached of the folder (after it wrote into it)."""
-        self._index = self._held = None
+        self._index = self._held = self._index_stamps = self._schemas = None
 
     # -- paths ----------------------------------------------------------------------------
     def case_file(self, index: int) -> Path | None:
@@ -198,11 +200,15 @@ class StudyStore:
         other processes (workers) write into. A file whose footer cannot be read is left out (its
         cases are absent: run again) and listed in ``unreadable``."""
         if refresh or self._index is None:
-            self._held = None
             files = self.data_files()
+            stamps = self._stamps(files)
+            if self._index is not None and stamps is not None and stamps == self._index_stamps:
+                return self._index  # no case file changed since it was read: a run's later refreshes are free
+            self._held = None
             index: dict[int, list[Copy]] = {}
             self.unreadable = []
-            for path, footer in zip(files, self._footers(files)):
+            schemas = self._case_schemas(files)
+            for path, footer in zip(files, self._footers(schemas)):
                 copies = footer_copies(_basename(path), footer) if footer is not None else []
                 if not copies:
                     self.unreadable.append(_basename(path))
@@ -210,20 +216,37 @@ class StudyStore:
                     index.setdefault(case, []).append(copy)
             for copies in index.values():
                 copies.sort(key=lambda c: c.precedence, reverse=True)
-            self._index = index
+            self._index, self._index_stamps, self._schemas = index, stamps, dict(zip(files, schemas))
         return self._index
 
-    def _footers(self, paths: list[Path]) -> list[dict[str, Any] | None]:
-        out: list[dict[str, Any] | None] = []
+    @staticmethod
+    def _stamps(paths: list[Path]) -> tuple | None:
+        """What says a local case file changed (name, inode, size, change time: every write renames a new file
+        into place); None where there is no cheap check (an object store's paths are strings: always read)."""
+        if not all(isinstance(p, Path) for p in paths):
+            return None
         try:
-            schemas: list[Any] = self._read_schemas(paths)
+            return tuple((p.name, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns) for p in paths
+                         for st in [p.stat()])
+        except OSError:
+            return None
+
+    def _case_schemas(self, paths: list[Path]) -> list[Any]:
+        """Each file's schema, or the error reading it."""
+        try:
+            return list(self._read_schemas(paths))
         except Exception:  # noqa: BLE001 - one unreadable file: read them one by one
-            schemas = []
+            schemas: list[Any] = []
             for path in paths:
                 try:
                     schemas.append(self._read_schema(path))
                 except Exception as exc:  # noqa: BLE001
                     schemas.append(exc)
+            return schemas
+
+    @staticmethod
+    def _footers(schemas: list[Any]) -> list[dict[str, Any] | None]:
+        out: list[dict[str, Any] | None] = []
         for schema in schemas:
             try:
                 out.append(json.loads((schema.metadata or {})[META_KEY]))
@@ -387,7 +410,8 @@ class StudyStore:
                 self._remove(self._join("cases", name))
             else:
                 self._rewrite_without(name, {c: cases[c] for c in sorted(kept)})
-        self._forget()
+        if changed:
+            self._forget()
         return changed
 
     def _rewrite_without(self, name: str, kept: dict[int, Copy]) -> None:
@@ -446,7 +470,12 @@ class StudyStore:
         The case files of one study share their columns' units (each case file also keeps them in
         its own field metadata, which stays the authority)."""
         cases: dict[str, str] = {}
-        for schema in self._read_schemas(self.data_files()):
+        self.case_index(refresh=True)  # free when the files are as the index read them (then their schemas are kept)
+        files = self.data_files()
+        kept = self._schemas or {}
+        schemas = [kept[p] for p in files] if all(isinstance(kept.get(p), pa.Schema) for p in files) else \
+            self._read_schemas(files)
+        for schema in schemas:
             for name, unit in _field_units(schema).items():
                 if name != CASE_COLUMN:
                     cases.setdefault(name, unit)
