@@ -204,3 +204,45 @@ def case_is_intact(table: pa.Table, copy: Copy, digest_key: str) -> bool:
         return bool(copy.meta.get(digest_key)) and table_digest(part) == copy.meta[digest_key]
     except Exception:  # noqa: BLE001 - damaged in any way: not intact
         return False
+
+
+class IntactCheck:
+    """``case_is_intact`` for many cases of one file's table, without a table per case: when every column
+    of the file is fixed-width and without nulls (a sweep's batch), its columns are turned into numpy
+    once and each case's digest is taken of its rows' bytes, as ``table_digest`` hashes them (tested
+    equal); any other file is checked case by case through ``case_is_intact``. Checking the 10,000 cases
+    of a cached sweep had cost ~1.5 ms each in per-case tables and column lists."""
+
+    def __init__(self, table: pa.Table) -> None:
+        self.table = table
+        self.columns: dict[str, tuple[bytes, np.ndarray]] | None = None
+        if CASE_COLUMN in table.column_names and all(_plain_field(f) for f in table.schema):
+            arrays = {f.name: table.column(f.name).combine_chunks() for f in table.schema}
+            if all(a.null_count == 0 for a in arrays.values()):
+                self.columns = {f.name: (json.dumps([f.name, str(f.type)]).encode(),
+                                         arrays[f.name].to_numpy(zero_copy_only=False)) for f in table.schema}
+
+    def intact(self, copy: Copy, digest_key: str) -> bool:
+        if self.columns is None or copy.rows is None:
+            return case_is_intact(self.table, copy, digest_key)
+        try:
+            start, rows = copy.rows
+            names = list(copy.meta.get("columns", []))
+            owner = self.columns[CASE_COLUMN][1][start:start + rows]
+            if start < 0 or len(owner) != rows or (rows and not (owner == int(copy.meta["case"])).all()):
+                return False
+            if not all(n in self.columns for n in names) or not copy.meta.get(digest_key):
+                return False
+            h = hashlib.sha256()
+            for name in names:
+                head, values = self.columns[name]
+                h.update(head)
+                h.update(values[start:start + rows].tobytes())
+            return h.hexdigest() == copy.meta[digest_key]
+        except Exception:  # noqa: BLE001 - damaged in any way: not intact
+            return False
+
+
+def _plain_field(field: pa.Field) -> bool:
+    t = field.type
+    return pa.types.is_integer(t) or pa.types.is_floating(t) or pa.types.is_boolean(t)

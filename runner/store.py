@@ -37,8 +37,8 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .case_batches import (BATCH_GLOB, CASE_COLUMN, LEGACY_GLOB, CaseOutput, Copy, batch_name, batch_table,
-                           case_is_intact, footer_copies, is_case_file, slice_case)
+from .case_batches import (BATCH_GLOB, CASE_COLUMN, LEGACY_GLOB, CaseOutput, Copy, IntactCheck, batch_name,
+                           batch_table, case_is_intact, footer_copies, is_case_file, slice_case)
 from .paths import RESERVED_NAMES, reserved_name_problem
 from .files import (TMP_MARK, FolderLock, StoreError, atomic_write, atomic_write_bytes,
                     remove_stale_temporaries)
@@ -331,11 +331,12 @@ class StudyStore:
                             and c.meta.get(DIGEST_KEY) and (legacy or c.rows is not None)]
         files = sorted({c.file for copies in wanted.values() for c in copies})
         tables = dict(zip(files, self._read_tables([self._join("cases", f) for f in files])))
+        checks = {f: IntactCheck(t) for f, t in tables.items() if isinstance(t, pa.Table)}
         found = {}
         for case, copies in wanted.items():
             for copy in copies:
-                table = tables[copy.file]
-                if isinstance(table, pa.Table) and case_is_intact(table, copy, DIGEST_KEY):
+                check = checks.get(copy.file)
+                if check is not None and check.intact(copy, DIGEST_KEY):
                     found[case] = {**copy.meta, "stored_in": copy.file}
                     break
         return found
