@@ -87,8 +87,7 @@ class StudyStore:
 
     # caches of what this object read of the folder (class attributes, not dataclass fields: no annotation)
     _index = None  # the case index (``case_index``)
-    _index_stamps = None  # what the case files were when it was read (``_stamps``)
-    _schemas = None  # path -> the schema (or its read error) of each case file, read with the index
+    _last = None  # (index, stamps, schemas) of the last read of the footers: reused while ``_stamps`` match
     _held = None  # (file name, table) of the batch file read last: readers of cases in a row read it once
     unreadable = ()  # names of case files whose footer could not be read (at the last ``case_index``)
 
@@ -98,7 +97,7 @@ class StudyStore:
 
     def _forget(self) -> None:
         """Drop what this object cached of the folder (after it wrote into it)."""
-        self._index = self._held = self._index_stamps = self._schemas = None
+        self._index = self._held = self._last = None
 
     # -- paths ----------------------------------------------------------------------------
     def case_file(self, index: int) -> Path | None:
@@ -202,8 +201,9 @@ class StudyStore:
         if refresh or self._index is None:
             files = self.data_files()
             stamps = self._stamps(files)
-            if self._index is not None and stamps is not None and stamps == self._index_stamps:
-                return self._index  # no case file changed since it was read: a run's later refreshes are free
+            if self._last is not None and stamps is not None and stamps == self._last[1]:
+                self._index = self._last[0]  # no case file changed since it was read: a run's refreshes are free
+                return self._index
             self._held = None
             index: dict[int, list[Copy]] = {}
             self.unreadable = []
@@ -216,7 +216,8 @@ class StudyStore:
                     index.setdefault(case, []).append(copy)
             for copies in index.values():
                 copies.sort(key=lambda c: c.precedence, reverse=True)
-            self._index, self._index_stamps, self._schemas = index, stamps, dict(zip(files, schemas))
+            self._index = index
+            self._last = (index, stamps, dict(zip(files, schemas)))
         return self._index
 
     @staticmethod
@@ -413,6 +414,8 @@ class StudyStore:
                 self._rewrite_without(name, {c: cases[c] for c in sorted(kept)})
         if changed:
             self._forget()
+        else:  # nothing changed here; other processes may write next: the next use checks the stamps
+            self._index = self._held = None
         return changed
 
     def _rewrite_without(self, name: str, kept: dict[int, Copy]) -> None:
@@ -473,7 +476,7 @@ class StudyStore:
         cases: dict[str, str] = {}
         self.case_index(refresh=True)  # free when the files are as the index read them (then their schemas are kept)
         files = self.data_files()
-        kept = self._schemas or {}
+        kept = self._last[2] if self._last is not None else {}
         schemas = [kept[p] for p in files] if all(isinstance(kept.get(p), pa.Schema) for p in files) else \
             self._read_schemas(files)
         for schema in schemas:
