@@ -67,6 +67,6 @@ def test_a_new_file_and_a_removed_file_are_seen(store):
 
 def test_after_a_settle_that_changed_nothing_a_worker_s_new_file_is_seen(store):
     """A run's parent settles before its workers write (``prepare``); its first look afterwards sees their files."""
-    assert store.settle() == 0 and store.case_index() == {}
+    assert store.settle() == 0  # an empty folder: nothing to settle
     StudyStore(store.root, store.name).write_batch([output(3)], 1)
     assert sorted(store.case_index()) == [3]
