@@ -37,8 +37,8 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .case_batches import (BATCH_GLOB, CASE_COLUMN, LEGACY_GLOB, CaseOutput, Copy, batch_name, batch_table,
-                           case_is_intact, footer_copies, is_case_file, slice_case)
+from .case_batches import (BATCH_GLOB, CASE_COLUMN, LEGACY_GLOB, CaseOutput, Copy, IntactCheck, batch_name,
+                           batch_table, case_is_intact, footer_copies, is_case_file, slice_case)
 from .paths import RESERVED_NAMES, reserved_name_problem
 from .files import (TMP_MARK, FolderLock, StoreError, atomic_write, atomic_write_bytes,
                     remove_stale_temporaries)
@@ -87,6 +87,7 @@ class StudyStore:
 
     # caches of what this object read of the folder (class attributes, not dataclass fields: no annotation)
     _index = None  # the case index (``case_index``)
+    _last = None  # (index, stamps, schemas) of the last read of the footers: reused while ``_stamps`` match
     _held = None  # (file name, table) of the batch file read last: readers of cases in a row read it once
     unreadable = ()  # names of case files whose footer could not be read (at the last ``case_index``)
 
@@ -96,7 +97,7 @@ class StudyStore:
 
     def _forget(self) -> None:
         """Drop what this object cached of the folder (after it wrote into it)."""
-        self._index = self._held = None
+        self._index = self._held = self._last = None
 
     # -- paths ----------------------------------------------------------------------------
     def case_file(self, index: int) -> Path | None:
@@ -198,11 +199,16 @@ class StudyStore:
         other processes (workers) write into. A file whose footer cannot be read is left out (its
         cases are absent: run again) and listed in ``unreadable``."""
         if refresh or self._index is None:
-            self._held = None
             files = self.data_files()
+            stamps = self._stamps(files)
+            if self._last is not None and stamps is not None and stamps == self._last[1]:
+                self._index = self._last[0]  # no case file changed since it was read: a run's refreshes are free
+                return self._index
+            self._held = None
             index: dict[int, list[Copy]] = {}
             self.unreadable = []
-            for path, footer in zip(files, self._footers(files)):
+            schemas = self._case_schemas(files)
+            for path, footer in zip(files, self._footers(schemas)):
                 copies = footer_copies(_basename(path), footer) if footer is not None else []
                 if not copies:
                     self.unreadable.append(_basename(path))
@@ -211,19 +217,37 @@ class StudyStore:
             for copies in index.values():
                 copies.sort(key=lambda c: c.precedence, reverse=True)
             self._index = index
+            self._last = (index, stamps, dict(zip(files, schemas)))
         return self._index
 
-    def _footers(self, paths: list[Path]) -> list[dict[str, Any] | None]:
-        out: list[dict[str, Any] | None] = []
+    @staticmethod
+    def _stamps(paths: list[Path]) -> tuple | None:
+        """What says a local case file changed (name, inode, size, change time: every write renames a new file
+        into place); None where there is no cheap check (an object store's paths are strings: always read)."""
+        if not all(isinstance(p, Path) for p in paths):
+            return None
         try:
-            schemas: list[Any] = self._read_schemas(paths)
+            return tuple((p.name, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns) for p in paths
+                         for st in [p.stat()])
+        except OSError:
+            return None
+
+    def _case_schemas(self, paths: list[Path]) -> list[Any]:
+        """Each file's schema, or the error reading it."""
+        try:
+            return list(self._read_schemas(paths))
         except Exception:  # noqa: BLE001 - one unreadable file: read them one by one
-            schemas = []
+            schemas: list[Any] = []
             for path in paths:
                 try:
                     schemas.append(self._read_schema(path))
                 except Exception as exc:  # noqa: BLE001
                     schemas.append(exc)
+            return schemas
+
+    @staticmethod
+    def _footers(schemas: list[Any]) -> list[dict[str, Any] | None]:
+        out: list[dict[str, Any] | None] = []
         for schema in schemas:
             try:
                 out.append(json.loads((schema.metadata or {})[META_KEY]))
@@ -308,11 +332,12 @@ class StudyStore:
                             and c.meta.get(DIGEST_KEY) and (legacy or c.rows is not None)]
         files = sorted({c.file for copies in wanted.values() for c in copies})
         tables = dict(zip(files, self._read_tables([self._join("cases", f) for f in files])))
+        checks = {f: IntactCheck(t) for f, t in tables.items() if isinstance(t, pa.Table)}
         found = {}
         for case, copies in wanted.items():
             for copy in copies:
-                table = tables[copy.file]
-                if isinstance(table, pa.Table) and case_is_intact(table, copy, DIGEST_KEY):
+                check = checks.get(copy.file)
+                if check is not None and check.intact(copy, DIGEST_KEY):
                     found[case] = {**copy.meta, "stored_in": copy.file}
                     break
         return found
@@ -387,7 +412,10 @@ class StudyStore:
                 self._remove(self._join("cases", name))
             else:
                 self._rewrite_without(name, {c: cases[c] for c in sorted(kept)})
-        self._forget()
+        if changed:
+            self._forget()
+        else:  # nothing changed here; other processes may write next: the next use checks the stamps
+            self._index = self._held = None
         return changed
 
     def _rewrite_without(self, name: str, kept: dict[int, Copy]) -> None:
@@ -446,7 +474,12 @@ class StudyStore:
         The case files of one study share their columns' units (each case file also keeps them in
         its own field metadata, which stays the authority)."""
         cases: dict[str, str] = {}
-        for schema in self._read_schemas(self.data_files()):
+        self.case_index(refresh=True)  # free when the files are as the index read them (then their schemas are kept)
+        files = self.data_files()
+        kept = self._last[2] if self._last is not None else {}
+        schemas = [kept[p] for p in files] if all(isinstance(kept.get(p), pa.Schema) for p in files) else \
+            self._read_schemas(files)
+        for schema in schemas:
             for name, unit in _field_units(schema).items():
                 if name != CASE_COLUMN:
                     cases.setdefault(name, unit)
