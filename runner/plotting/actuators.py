@@ -8,7 +8,7 @@ import numpy as np
 
 from ..store import StoredStudy
 from . import plots
-from .common import Sample, axis_label, pyplot, sample_cases, save_figure, time_and_phase, title_of, with_note
+from .common import Sample, axis_label, fixed_grid, sample_cases, save_figure, time_and_phase, title_of, with_note
 
 # --------------------------------------------------------------------------- actuator_power
 
@@ -24,9 +24,8 @@ def plot_actuator_power(stored: StoredStudy) -> list[Path]:
 
 def _plot_sea_motion_actuator_power(stored, sample: Sample, cases) -> Path:
     """Fig. 6.8: pendulum and SEA motor angle, and the motor-position error."""
-    plt = pyplot()
-
-    fig, (ax_a, ax_e) = plt.subplots(2, 1, figsize=(10, 7), sharex=True, constrained_layout=True)
+    fig, ((ax_a,), (ax_e,)) = fixed_grid(2, 1, 10, 3.5, with_note(title_of(stored), sample), left=0.95, gap_y=0.4,
+                                         sharex=True)
     for n, (row, frame, units) in enumerate(cases):
         colour, label = f"C{n % 10}", stored.label(row)
         if n == 0:
@@ -43,16 +42,14 @@ def _plot_sea_motion_actuator_power(stored, sample: Sample, cases) -> Path:
     for ax in (ax_a, ax_e):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
-    fig.suptitle(with_note(title_of(stored), sample))
     return save_figure(fig, stored.store.plot_path("sea_motion.png"))
 
 
 
 def _plot_power_actuator_power(stored, sample: Sample, cases) -> Path:
     """Figs. 6.9/6.10: power time series of both configurations and their peak |P| per case."""
-    plt = pyplot()
-
-    fig, (ax_p, ax_s, ax_b) = plt.subplots(1, 3, figsize=(17, 4.8), constrained_layout=True)
+    fig, ((ax_p, ax_s, ax_b),) = fixed_grid(1, 3, 17, 4.8, with_note(title_of(stored), sample), left=0.95,
+                                            gap_x=1.05, bottom=0.75)  # room for the bars' slanted case names
     labels, peaks = [], []
     for n, (row, frame, units) in enumerate(cases):
         colour, label = f"C{n % 10}", stored.label(row)
@@ -77,7 +74,6 @@ def _plot_power_actuator_power(stored, sample: Sample, cases) -> Path:
     ax_b.set_title("peak motor power per case (log scale)")
     ax_b.grid(True, axis="y", alpha=0.3)
     ax_b.legend(fontsize=8)
-    fig.suptitle(with_note(title_of(stored), sample))
     return save_figure(fig, stored.store.plot_path("actuator_power.png"))
 
 
@@ -100,9 +96,7 @@ def plot_sea_dynamics(stored: StoredStudy) -> list[Path]:
 
 
 def _plot_response_sea_dynamics(stored, sample: Sample, cases) -> Path:
-    plt = pyplot()
-
-    fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
+    fig, ((ax,),) = fixed_grid(1, 1, 8, 5, with_note(title_of(stored), sample), left=0.95)
     for n, (row, frame, units) in enumerate(cases):
         colour, label = f"C{n % 10}", stored.label(row)
         for i in range(1, 4):
@@ -120,7 +114,6 @@ def _plot_response_sea_dynamics(stored, sample: Sample, cases) -> Path:
     ax.set_title("SEA error equation (Eq. 6.6): frequency response (dotted: unstable branch)", fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
-    fig.suptitle(with_note(title_of(stored), sample))
     return save_figure(fig, stored.store.plot_path("sea_frequency_response.png"))
 
 
@@ -129,11 +122,9 @@ def _plot_response_sea_dynamics(stored, sample: Sample, cases) -> Path:
 
 @plots("torque_fit")
 def plot_torque_fit(stored: StoredStudy) -> list[Path]:
-    plt = pyplot()
-
     sample = sample_cases(stored)
     cases = sample.read(stored)
-    fig, (ax_t, ax_r, ax_k) = plt.subplots(1, 3, figsize=(16, 4.6), constrained_layout=True)
+    fig, ((ax_t, ax_r, ax_k),) = fixed_grid(1, 3, 16, 4.6, with_note(title_of(stored), sample), gap_x=1.0)
     for n, (row, frame, units) in enumerate(cases):
         colour, label = f"C{n % 10}", stored.label(row)
         ax_t.plot(frame["delta"], frame["torque"], "-", color=colour, lw=1.4, label=f"cable law, {label}")
@@ -154,6 +145,5 @@ def plot_torque_fit(stored: StoredStudy) -> list[Path]:
         ax.set_title(title, fontsize=9)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=6)
-    fig.suptitle(with_note(title_of(stored), sample))
     return [save_figure(fig, stored.store.plot_path("torque_fit.png"))]
 

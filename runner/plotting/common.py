@@ -176,23 +176,39 @@ def pyplot():
 
 def fixed_grid(rows: int, cols: int, width: float, row_height: float, title: str,
                left: float = 0.85, right: float = 0.2, bottom: float = 0.55, gap_x: float = 0.95,
-               gap_y: float = 0.8, **subplot_kw):
+               gap_y: float = 0.8, top: float | None = None, title_size: float | None = None, **subplot_kw):
     """A figure of ``rows`` x ``cols`` axes in fixed margins (inches), for grids whose labels are known short.
 
-    Constrained layout measures every tick label of every axes twice to place them: half the drawing of a
-    24-axes figure. Here the room is given: ``left`` for the y tick labels and label, ``bottom`` for the x tick
-    labels and label, ``gap_x``/``gap_y`` between axes for those and an axes title, and at the top one line per
-    line of the figure's ``title`` plus an axes title. The figure is ``width`` x ``row_height`` per row (inches),
-    the size constrained layout had."""
-    top = 0.32 + 0.22 * (title.count("\n") + 1)  # the figure's title and the top row's axes titles
+    Constrained layout measures every tick label of every axes twice to place them: it was a fifth of all the
+    drawing of the main job, half of a 24-axes figure. Here the room is given: ``left`` for the y tick labels
+    and label, ``bottom`` for the x tick labels and label, ``gap_x``/``gap_y`` between axes for those and an axes
+    title, and ``top`` (default: one line per line of the figure's ``title`` plus an axes title) above. The
+    figure is ``width`` x ``row_height`` per row (inches), the size constrained layout had. ``subplot_kw`` goes
+    to ``subplots`` (``sharex``, ``gridspec_kw``, ...); an empty ``title`` draws none."""
+    if top is None:
+        top = 0.32 + 0.22 * (title.count("\n") + 1)  # the figure's title and the top row's axes titles
     height = row_height * rows  # the size the figure had under constrained layout
     fig, axes = pyplot().subplots(rows, cols, figsize=(width, height), squeeze=False, **subplot_kw)
     axes_w = (width - left - right - gap_x * (cols - 1)) / cols
     axes_h = (height - top - bottom - gap_y * (rows - 1)) / rows
     fig.subplots_adjust(left=left / width, right=1 - right / width, bottom=bottom / height,
                         top=1 - top / height, wspace=gap_x / axes_w, hspace=gap_y / axes_h)
-    fig.suptitle(title, y=1 - 0.06 / height, va="top")
+    if title:
+        fig.suptitle(title, y=1 - 0.06 / height, va="top", **({"fontsize": title_size} if title_size else {}))
     return fig, axes
+
+
+def text_width(texts: Iterable[str], fontsize: float) -> float:
+    """The width in inches of the widest of ``texts`` at ``fontsize`` points (0 when there are none): the margin
+    a column of labels of unknown length needs, measured once instead of by a layout engine at every drawing."""
+    from matplotlib.backends.backend_agg import RendererAgg
+    from matplotlib.font_manager import FontProperties
+
+    pyplot()  # the rc settings every figure is drawn with
+    renderer = RendererAgg(1, 1, 72)  # at 72 dpi a pixel is a point
+    font = FontProperties(size=fontsize)
+    widths = [renderer.get_text_width_height_descent(t, font, ismath=False)[0] for t in dict.fromkeys(texts)]
+    return max(widths, default=0.0) / 72
 
 
 SAVE_DPI = 110  # the resolution of every figure of a study
@@ -242,7 +258,7 @@ def time_and_phase(stored, path: Path, title: str, x: str = "theta", v: str = "o
         cases = sample.read(stored)
     same_grid = len(cases) > 1 and all(len(f) == len(cases[0][1]) for _, f, _ in cases)
     panels = 3 if difference and same_grid else 2
-    fig, axes = pyplot().subplots(1, panels, figsize=(5.5 * panels, 4.2), constrained_layout=True)
+    fig, (axes,) = fixed_grid(1, panels, 5.5 * panels, 4.2, with_note(title, sample), left=0.95, gap_x=1.05)
     ax_t, ax_p = axes[0], axes[1]
     units: dict[str, str] = {}
     for n, (row, frame, units) in enumerate(cases):
@@ -273,5 +289,4 @@ def time_and_phase(stored, path: Path, title: str, x: str = "theta", v: str = "o
         axes[2].set_title("difference to the first case")
         axes[2].grid(True, alpha=0.3)
         axes[2].legend(fontsize=8)
-    fig.suptitle(with_note(title, sample))
     return save_figure(fig, path)

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..store import StoredStudy
 from . import plots
-from .common import (as_number as _number, axis_label, fixed_grid, noted, per_case_figures, pyplot, sample_cases, save_figure,
+from .common import (as_number as _number, axis_label, fixed_grid, noted, per_case_figures, sample_cases, save_figure,
                      title_of, with_note)
 
 # --------------------------------------------------------------------------- forced_response
@@ -29,8 +29,6 @@ def plot_forced_response(stored: StoredStudy) -> list[Path]:
 
 def forced_case_figure(frame, units: dict[str, str], path: Path, title: str) -> Path:
     """Time series, phase portrait and stroboscopic section of one stored case (transient in grey)."""
-    plt = pyplot()
-
     steady = frame["steady"].to_numpy(bool)
     strobe = frame["strobe"].to_numpy(bool)
     t, th, om = frame["time"].to_numpy(), frame["theta"].to_numpy(), frame["omega"].to_numpy()
@@ -83,8 +81,6 @@ def broken(x: np.ndarray, y: np.ndarray, rel: float = 0.08) -> tuple[np.ndarray,
 def response_figure(stored, cases, path: Path, title: str) -> Path:
     """Amplitude and phase against frequency (sweeps as markers, harmonic balance as lines), each refined jump
     as an arrow with the multi-harmonic fold beside it, and a third panel of the jumps against those folds."""
-    plt = pyplot()
-
     refined = any(np.isfinite(_number(row.get(f"jump_{d}_minus_fold"))) for row, _, _ in cases for d in ("up", "down"))
     fig, (axes,) = fixed_grid(1, 3 if refined else 2, 18 if refined else 13, 5.6, title,
                               gap_x=1.5 if refined else 0.95,  # the jump panel's tick labels name the jumps
@@ -231,12 +227,11 @@ def response_legend(fig, ax, stored, cases, harmonic_balance: bool) -> None:
 
 @plots("amplitude_sweep")
 def plot_amplitude_sweep(stored: StoredStudy) -> list[Path]:
-    plt = pyplot()
-
     title = title_of(stored)
 
     def draw(row, frame, _units, path: Path, note: str) -> Path:
-        fig, axes = plt.subplots(1, 2, figsize=(13, 4.6), constrained_layout=True, sharey=True)
+        head = noted(f"{title}\n{stored.label(row)}: bifurcation diagram at w = {row.get('frequency')} rad/s", note)
+        fig, (axes,) = fixed_grid(1, 2, 13, 4.6, head, gap_x=0.35, sharey=True)  # one y axis: no labels between
         for ax, name in zip(axes, ("up", "down")):
             f = frame[frame["direction"] == name]
             ax.plot(f["forcing_amplitude"], f["theta"], ".", color="k", ms=3, alpha=0.6)
@@ -244,8 +239,6 @@ def plot_amplitude_sweep(stored: StoredStudy) -> list[Path]:
             ax.set_xlabel("forcing amplitude [N*m] (normalised studies: T0 [1/s^2])")
             ax.grid(True, alpha=0.3)
         axes[0].set_ylabel("stroboscopic theta [rad]")
-        fig.suptitle(noted(f"{title}\n{stored.label(row)}: bifurcation diagram at w = {row.get('frequency')} rad/s",
-                           note))
         return save_figure(fig, path)
 
     return per_case_figures(stored, "bifurcation_case-", draw,
@@ -260,8 +253,6 @@ def plot_basin_map(stored: StoredStudy) -> list[Path]:
     from matplotlib.colors import ListedColormap
 
 
-    plt = pyplot()
-
     title = title_of(stored)
 
     def draw(row, frame, _units, path: Path, note: str) -> Path:
@@ -269,7 +260,8 @@ def plot_basin_map(stored: StoredStudy) -> list[Path]:
         labels = frame["label"].to_numpy().reshape(om.size, th.size)
         n = max(1, int(labels.max()) + 1)
         colors = ["black", "0.6"] + [f"C{k % 10}" for k in range(n)]
-        fig, ax = plt.subplots(figsize=(6.5, 5.2), constrained_layout=True)
+        head = noted(f"{title}\n{stored.label(row)}: basins of attraction", note)
+        fig, ((ax,),) = fixed_grid(1, 1, 6.5, 5.2, head, top=0.12 + 0.22 * (head.count("\n") + 1))
         ax.pcolormesh(th, om, labels + 2, cmap=ListedColormap(colors), vmin=-0.5, vmax=n + 1.5, shading="nearest")
         periods, shares = list(row["attractor_periods"]), list(row["attractor_shares"])
         for k in range(min(n, len(periods))):
@@ -280,7 +272,6 @@ def plot_basin_map(stored: StoredStudy) -> list[Path]:
         ax.set_xlabel("initial theta [rad]")
         ax.set_ylabel("initial omega [rad/s]")
         ax.legend(fontsize=7, loc="upper right")
-        ax.set_title(noted(f"{title}\n{stored.label(row)}: basins of attraction", note))
         return save_figure(fig, path)
 
     return per_case_figures(stored, "basins_case-", draw,

@@ -77,7 +77,13 @@ def pin_best_legends(fig) -> None:
 
 def reduce_lines(fig) -> int:
     """``reduce_line`` on every line of every axes of ``fig`` (laid out already, its "best" legends pinned
-    first); returns how many lines were cut."""
+    first); returns how many lines were cut.
+
+    The axes' limits are brought up to date first: matplotlib autoscales them lazily, at the first look, and a
+    figure in fixed margins (no layout engine to look) would otherwise be cut and its legends pinned with the
+    default limits' transforms (nothing cut, legends misplaced)."""
+    for ax in fig.axes:
+        ax.get_xlim()  # reading the view limits autoscales both of an axes' (and its shared axes') now
     long = [line for ax in fig.axes for line in ax.get_lines() if len(line.get_xdata(orig=False)) >= MIN_POINTS]
     if not long:
         return 0

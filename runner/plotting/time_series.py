@@ -6,8 +6,8 @@ from pathlib import Path
 
 from ..store import StoredStudy
 from . import plots
-from .common import (axis_label, noted, per_case_figures, pyplot, sample_cases, save_figure, time_and_phase, title_of,
-                     with_note)
+from .common import (axis_label, fixed_grid, noted, per_case_figures, sample_cases, save_figure, time_and_phase,
+                     title_of, with_note)
 
 # --------------------------------------------------------------------------- free_vibration
 
@@ -22,11 +22,10 @@ def plot_free_vibration(stored: StoredStudy) -> list[Path]:
 
 @plots("base_excitation")
 def plot_base_excitation(stored: StoredStudy) -> list[Path]:
-    plt = pyplot()
-
     sample = sample_cases(stored)
     cases = sample.read(stored)
-    fig, (ax_a, ax_r) = plt.subplots(2, 1, figsize=(10, 7), sharex=True, constrained_layout=True)
+    fig, ((ax_a,), (ax_r,)) = fixed_grid(2, 1, 10, 3.5, with_note(title_of(stored), sample), left=0.95, gap_y=0.4,
+                                         sharex=True)
     units: dict[str, str] = {}
     for n, (row, frame, units) in enumerate(cases):
         label, colour = stored.label(row), f"C{n % 10}"
@@ -42,7 +41,6 @@ def plot_base_excitation(stored: StoredStudy) -> list[Path]:
     for ax in (ax_a, ax_r):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle(with_note(title_of(stored), sample))
     return [save_figure(fig, stored.store.plot_path("base_excitation.png"))]
 
 
@@ -51,11 +49,9 @@ def plot_base_excitation(stored: StoredStudy) -> list[Path]:
 
 @plots("damping_identification")
 def plot_damping_identification(stored: StoredStudy) -> list[Path]:
-    plt = pyplot()
-
     def draw(row, frame, units, path: Path, note: str) -> Path:
-        fig, (ax_t, ax_r) = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True, constrained_layout=True,
-                                        gridspec_kw={"height_ratios": [3, 1]})
+        fig, ((ax_t,), (ax_r,)) = fixed_grid(2, 1, 10, 3.25, noted(title_of(stored), note), left=0.95, gap_y=0.3,
+                                             sharex=True, gridspec_kw={"height_ratios": [3, 1]})
         ax_t.plot(frame["time"], frame["theta_measured"], ".", ms=2, color="0.4", label="record")
         ci = f"[{row['B_ci_low']:.4g}, {row['B_ci_high']:.4g}]"
         ax_t.plot(frame["time"], frame["theta_model"], "C3-", lw=1.2,
@@ -68,7 +64,6 @@ def plot_damping_identification(stored: StoredStudy) -> list[Path]:
         for ax in (ax_t, ax_r):
             ax.grid(True, alpha=0.3)
         ax_t.legend(fontsize=8)
-        fig.suptitle(noted(title_of(stored), note))
         return save_figure(fig, path)
 
     return per_case_figures(stored, "damping_identification_", draw, summary=("B", "fit_percent"))

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..reference.claim_results import ClaimResult
-from ..plotting.common import MAX_PLOTTED_CASES, axis_label, pyplot, save_figure
+from ..plotting.common import MAX_PLOTTED_CASES, axis_label, fixed_grid, save_figure, text_width
 
 
 def series_overlay(result: ClaimResult, path: Path) -> Path | None:
@@ -21,7 +21,8 @@ def series_overlay(result: ClaimResult, path: Path) -> Path | None:
     if not result.traces:  # nothing was read: no reference on a result grid to draw
         return None
     claim = result.claim
-    fig, (ax, ax_d) = pyplot().subplots(2, 1, figsize=(8, 6.5), sharex=True, height_ratios=(2, 1), constrained_layout=True)
+    fig, ((ax,), (ax_d,)) = fixed_grid(2, 1, 8, 3.25, "", top=0.35, gap_y=0.15, left=0.95, sharex=True,
+                                       height_ratios=(2, 1))
     first = result.traces[0]
     ax.plot(first.x_ref, first.y_ref, "k-", lw=1.2, label=f"reference ({claim.file})")
     for n, trace in enumerate(traces):
@@ -67,7 +68,8 @@ def scalar_overview(results: list[ClaimResult], path: Path) -> Path | None:
             rows.append((label, case.actual / case.expected - 1, case.allowed / abs(case.expected), str(case.verdict)))
     if not rows:
         return None
-    fig, ax = pyplot().subplots(figsize=(8, 0.4 * len(rows) + 1.5), constrained_layout=True)
+    fig, ((ax,),) = fixed_grid(1, 1, 8, 0.4 * len(rows) + 1.5, "", top=0.35, right=0.3,
+                               left=text_width([r[0] for r in rows], 8) + 0.15)  # the claims' names, of any length
     for i, (_, rel, allowed, verdict) in enumerate(rows):
         ax.barh(i, 2 * allowed, left=-allowed, color="0.85", height=0.6)
         ax.plot(rel, i, "o", color="tab:green" if verdict == "pass" else "tab:red")
