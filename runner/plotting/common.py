@@ -174,6 +174,29 @@ def pyplot():
     return plt
 
 
+@dataclass
+class Margins:
+    """Where ``fixed_grid`` put a figure's axes (inches): the figure's size and the room around and between."""
+
+    width: float
+    height: float
+    left: float
+    right: float
+    bottom: float
+    top: float
+    gap_x: float
+    gap_y: float
+    rows: int
+    cols: int
+
+    def apply(self, fig) -> None:
+        axes_w = (self.width - self.left - self.right - self.gap_x * (self.cols - 1)) / self.cols
+        axes_h = (self.height - self.top - self.bottom - self.gap_y * (self.rows - 1)) / self.rows
+        fig.subplots_adjust(left=self.left / self.width, right=1 - self.right / self.width,
+                            bottom=self.bottom / self.height, top=1 - self.top / self.height,
+                            wspace=self.gap_x / axes_w, hspace=self.gap_y / axes_h)
+
+
 def fixed_grid(rows: int, cols: int, width: float, row_height: float, title: str,
                left: float = 0.85, right: float = 0.2, bottom: float = 0.55, gap_x: float = 0.95,
                gap_y: float = 0.8, top: float | None = None, title_size: float | None = None, **subplot_kw):
@@ -184,18 +207,55 @@ def fixed_grid(rows: int, cols: int, width: float, row_height: float, title: str
     and label, ``bottom`` for the x tick labels and label, ``gap_x``/``gap_y`` between axes for those and an axes
     title, and ``top`` (default: one line per line of the figure's ``title`` plus an axes title) above. The
     figure is ``width`` x ``row_height`` per row (inches), the size constrained layout had. ``subplot_kw`` goes
-    to ``subplots`` (``sharex``, ``gridspec_kw``, ...); an empty ``title`` draws none."""
+    to ``subplots`` (``sharex``, ``gridspec_kw``, ...); an empty ``title`` draws none. ``save_figure`` widens
+    ``left`` and ``gap_x`` where the y tick labels the data brought need more (``widen_for_y_labels``)."""
     if top is None:
         top = 0.32 + 0.22 * (title.count("\n") + 1)  # the figure's title and the top row's axes titles
     height = row_height * rows  # the size the figure had under constrained layout
     fig, axes = pyplot().subplots(rows, cols, figsize=(width, height), squeeze=False, **subplot_kw)
-    axes_w = (width - left - right - gap_x * (cols - 1)) / cols
-    axes_h = (height - top - bottom - gap_y * (rows - 1)) / rows
-    fig.subplots_adjust(left=left / width, right=1 - right / width, bottom=bottom / height,
-                        top=1 - top / height, wspace=gap_x / axes_w, hspace=gap_y / axes_h)
+    fig.cjoint_margins = Margins(width, height, left, right, bottom, top, gap_x, gap_y, rows, cols)
+    fig.cjoint_margins.apply(fig)
     if title:
         fig.suptitle(title, y=1 - 0.06 / height, va="top", **({"fontsize": title_size} if title_size else {}))
     return fig, axes
+
+
+def y_label_room(ax) -> float:
+    """The room (inches) left of ``ax`` its y tick labels, ticks and y label take, from the strings its locator
+    and formatter give for its current limits (measured as text, no layout engine)."""
+    import matplotlib
+    from matplotlib.font_manager import FontProperties
+
+    axis = ax.yaxis
+    params = axis.get_tick_params()
+    room = (params.get("pad", matplotlib.rcParams["ytick.major.pad"])
+            + params.get("size", matplotlib.rcParams["ytick.major.size"])) / 72
+    if params.get("labelleft", True):
+        low, high = sorted(ax.get_ylim())
+        locs = [v for v in axis.get_major_locator()() if low <= v <= high]
+        texts = [t.replace("$", "").replace("\\mathdefault", "").replace("{", "").replace("}", "").replace("^", "")
+                 for t in axis.get_major_formatter().format_ticks(locs)]  # mathtext 10^{-1}: about its plain width
+        size = FontProperties(size=params.get("labelsize", matplotlib.rcParams["ytick.labelsize"])).get_size_in_points()
+        room += text_width(texts, size)
+    if ax.get_ylabel():
+        room += (axis.label.get_fontsize() * 1.2 + axis.labelpad) / 72
+    return room
+
+
+def widen_for_y_labels(fig, margins: Margins, edge: float = 0.08) -> None:
+    """Widen a ``fixed_grid`` figure's left margin and gaps between columns where its axes' y labels need more
+    room than was given (never narrower): tick labels grow with the data (-0.00050 against 0.5)."""
+    need = [0.0] * margins.cols
+    for ax in fig.axes:
+        spec = ax.get_subplotspec() if hasattr(ax, "get_subplotspec") else None
+        if spec is None or not ax.get_visible():
+            continue
+        need[spec.colspan.start] = max(need[spec.colspan.start], y_label_room(ax))
+    left = max(margins.left, need[0] + edge)
+    gap_x = max([margins.gap_x, *(n + edge for n in need[1:])])
+    if (left, gap_x) != (margins.left, margins.gap_x):
+        margins.left, margins.gap_x = left, gap_x
+        margins.apply(fig)
 
 
 def text_width(texts: Iterable[str], fontsize: float) -> float:
@@ -207,7 +267,8 @@ def text_width(texts: Iterable[str], fontsize: float) -> float:
     pyplot()  # the rc settings every figure is drawn with
     renderer = RendererAgg(1, 1, 72)  # at 72 dpi a pixel is a point
     font = FontProperties(size=fontsize)
-    widths = [renderer.get_text_width_height_descent(t, font, ismath=False)[0] for t in dict.fromkeys(texts)]
+    lines = dict.fromkeys(line for t in texts for line in t.split("\n"))
+    widths = [renderer.get_text_width_height_descent(line, font, ismath=False)[0] for line in lines]
     return max(widths, default=0.0) / 72
 
 
@@ -224,6 +285,8 @@ def save_figure(fig, path: Path, dpi: float = SAVE_DPI) -> Path:
     from .reduce import reduce_lines
 
     fig.set_dpi(dpi)
+    if isinstance(margins := getattr(fig, "cjoint_margins", None), Margins):
+        widen_for_y_labels(fig, margins)
     engine = fig.get_layout_engine()
     if engine is not None:
         engine.execute(fig)  # where the axes go; it does not depend on the lines, which stay inside them
