@@ -236,7 +236,7 @@ def y_label_room(ax) -> float:
         texts = [t.replace("$", "").replace("\\mathdefault", "").replace("{", "").replace("}", "").replace("^", "")
                  for t in axis.get_major_formatter().format_ticks(locs)]  # mathtext 10^{-1}: about its plain width
         size = FontProperties(size=params.get("labelsize", matplotlib.rcParams["ytick.labelsize"])).get_size_in_points()
-        room += text_width(texts, size)
+        room += text_width(texts, size, ax.figure.dpi)
     if ax.get_ylabel():
         room += (axis.label.get_fontsize() * 1.2 + axis.labelpad) / 72
     return room
@@ -258,18 +258,21 @@ def widen_for_y_labels(fig, margins: Margins, edge: float = 0.08) -> None:
         margins.apply(fig)
 
 
-def text_width(texts: Iterable[str], fontsize: float) -> float:
-    """The width in inches of the widest of ``texts`` at ``fontsize`` points (0 when there are none): the margin
-    a column of labels of unknown length needs, measured once instead of by a layout engine at every drawing."""
+def text_width(texts: Iterable[str], fontsize: float, dpi: float | None = None) -> float:
+    """The width in inches of the widest line of ``texts`` at ``fontsize`` points (0 when there are none): the
+    margin a column of labels of unknown length needs, measured once instead of by a layout engine at every
+    drawing. Measured at the ``dpi`` the figure is saved at (default ``SAVE_DPI``): glyphs are hinted to whole
+    pixels, so a small font's width in inches depends on it."""
     from matplotlib.backends.backend_agg import RendererAgg
     from matplotlib.font_manager import FontProperties
 
     pyplot()  # the rc settings every figure is drawn with
-    renderer = RendererAgg(1, 1, 72)  # at 72 dpi a pixel is a point
+    dpi = SAVE_DPI if dpi is None else dpi
+    renderer = RendererAgg(1, 1, dpi)
     font = FontProperties(size=fontsize)
     lines = dict.fromkeys(line for t in texts for line in t.split("\n"))
     widths = [renderer.get_text_width_height_descent(line, font, ismath=False)[0] for line in lines]
-    return max(widths, default=0.0) / 72
+    return max(widths, default=0.0) / dpi
 
 
 SAVE_DPI = 110  # the resolution of every figure of a study

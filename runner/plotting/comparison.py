@@ -8,7 +8,7 @@ import numpy as np
 
 from ..store import StoredStudy
 from . import plots
-from .common import fixed_grid, noted, per_case_figures, save_figure, text_width, title_of
+from .common import fixed_grid, noted, per_case_figures, save_figure, title_of
 
 
 @plots("backend_comparison")
@@ -24,8 +24,8 @@ def plot_backend_comparison(stored: StoredStudy) -> list[Path]:
         floor = 1e-17
         labels = [n[len("rdiff_"):] for n in names]
         head = noted(f"{title_of(stored)}\nworst: {row.get('worst_quantity')} = {row.get('max_rel_diff'):.3g}", note)
-        fig, ((ax,),) = fixed_grid(1, 1, 8, 0.22 * len(names) + 1.6, head, title_size=9, right=0.3,
-                                   left=text_width(labels, 7) + 0.15,  # the quantities' names, of any length
+        # left: save_figure widens it to the quantities' names, of any length
+        fig, ((ax,),) = fixed_grid(1, 1, 8, 0.22 * len(names) + 1.6, head, title_size=9, right=0.3, left=0.3,
                                    top=0.12 + 0.17 * (head.count("\n") + 1))
         ax.barh(labels, np.maximum(values, floor), left=floor, color="C0")
         ax.set_xscale("log")

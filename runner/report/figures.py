@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..reference.claim_results import ClaimResult
-from ..plotting.common import MAX_PLOTTED_CASES, axis_label, fixed_grid, save_figure, text_width
+from ..plotting.common import MAX_PLOTTED_CASES, axis_label, fixed_grid, save_figure
 
 
 def series_overlay(result: ClaimResult, path: Path) -> Path | None:
@@ -68,8 +68,8 @@ def scalar_overview(results: list[ClaimResult], path: Path) -> Path | None:
             rows.append((label, case.actual / case.expected - 1, case.allowed / abs(case.expected), str(case.verdict)))
     if not rows:
         return None
-    fig, ((ax,),) = fixed_grid(1, 1, 8, 0.4 * len(rows) + 1.5, "", top=0.35, right=0.3,
-                               left=text_width([r[0] for r in rows], 8) + 0.15)  # the claims' names, of any length
+    # left: save_figure widens it to the claims' names, of any length
+    fig, ((ax,),) = fixed_grid(1, 1, 8, 0.4 * len(rows) + 1.5, "", top=0.35, right=0.3, left=0.3)
     for i, (_, rel, allowed, verdict) in enumerate(rows):
         ax.barh(i, 2 * allowed, left=-allowed, color="0.85", height=0.6)
         ax.plot(rel, i, "o", color="tab:green" if verdict == "pass" else "tab:red")
