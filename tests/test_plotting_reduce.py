@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from runner.plotting import reduce
-from runner.plotting.common import pyplot, save_figure
+from runner.plotting.common import fixed_grid, pyplot, save_figure
 
 
 def _column_extremes(px: np.ndarray, y: np.ndarray) -> dict[int, tuple[float, float]]:
@@ -52,10 +52,16 @@ def test_gaps_of_a_broken_line_stay():
     assert {2999, 3001, 6999, 7005} <= set(keep)  # the ends beside each gap
 
 
-def test_a_figure_of_a_million_samples_draws_a_bounded_number(tmp_path):
+@pytest.mark.parametrize("layout", ["constrained", "fixed margins"])
+def test_a_figure_of_a_million_samples_draws_a_bounded_number(tmp_path, layout):
+    """Also in fixed margins, where no layout engine looks at the axes' limits before the cut: the limits
+    must be autoscaled first, or the cut works on the default limits' pixels and keeps every sample."""
     plt = pyplot()
     t = np.linspace(0, 1000, 1_000_000)
-    fig, (ax, ax_m) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    if layout == "constrained":
+        fig, (ax, ax_m) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    else:
+        fig, ((ax, ax_m),) = fixed_grid(1, 2, 10, 4, "a title")
     line, = ax.plot(t, np.sin(t) * np.exp(-t / 500), lw=0.8, label="theta")
     dashed, = ax.plot(t, np.cos(t), "--", lw=0.8)
     markers, = ax_m.plot(t[:5000], np.cos(t[:5000]), ".", ms=1)

@@ -56,13 +56,19 @@ def spread(n: int, limit: int, include: Iterable[int] = ()) -> list[int]:
     return sorted(picked)
 
 
-def extreme_positions(rows: list[dict[str, Any]], columns: Iterable[str]) -> tuple[list[int], tuple[str, ...]]:
-    """Positions in ``rows`` of the largest and smallest finite value of each column (the columns that have
-    one), and those columns: the cases a reader of a capped figure looks for first."""
+def extreme_positions(rows, columns: Iterable[str]) -> tuple[list[int], tuple[str, ...]]:
+    """Positions in ``rows`` (manifest rows, or a manifest frame) of the largest and smallest finite value of
+    each column (the columns that have one), and those columns: the cases a reader of a capped figure looks
+    for first."""
     positions: list[int] = []
     used: list[str] = []
     for name in dict.fromkeys(columns):
-        values = np.array([as_number(r.get(name)) for r in rows])
+        if hasattr(rows, "columns"):  # a frame: its column at once (a 10,000-case manifest as dicts cost ~1 s)
+            import pandas as pd
+
+            values = pd.to_numeric(rows[name], errors="coerce").to_numpy(dtype=float) if name in rows else np.array([])
+        else:
+            values = np.array([as_number(r.get(name)) for r in rows])
         if not np.isfinite(values).any():
             continue
         positions += [int(np.nanargmax(values)), int(np.nanargmin(values))]
@@ -77,17 +83,18 @@ def sample_cases(stored, limit: int | None = None, include: Iterable[int] = (),
 
     ``include``: case numbers that are always drawn (when the study has them); when the study has more cases
     than ``limit``, so are the cases of the largest and smallest value of each of ``extremes`` (manifest
-    scalars; those it lacks are ignored)."""
-    rows = stored.ok_rows()
+    scalars; those it lacks are ignored). Chosen on the manifest frame; only the sample becomes rows."""
+    manifest = stored.manifest
+    ok = manifest[manifest["status"] == "ok"]
     limit = MAX_PLOTTED_CASES if limit is None else limit
-    at = {int(r["case"]): k for k, r in enumerate(rows)}
+    at = {int(c): k for k, c in enumerate(ok["case"])}
     must = [at[c] for c in include if c in at]
     used: tuple[str, ...] = ()
-    if len(rows) > limit:
-        forced, used = extreme_positions(rows, [c for c in extremes if c in stored.manifest])
+    if len(ok) > limit:
+        forced, used = extreme_positions(ok, [c for c in extremes if c in manifest])
         must += forced
-    keep = spread(len(rows), limit, must)
-    return Sample([rows[k] for k in keep], len(rows), used)
+    keep = spread(len(ok), limit, must)
+    return Sample(ok.iloc[keep].to_dict("records"), len(ok), used)
 
 
 def noted(title: str, note: str) -> str:

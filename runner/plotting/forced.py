@@ -193,6 +193,7 @@ def jump_fold_panel(ax, stored, cases) -> None:
     ax.set_yticks(range(len(names)), names, fontsize=7)
     ax.set_ylim(-0.7, len(names) - 0.3)
     ax.invert_yaxis()
+    ax.locator_params(axis="x", nbins=4)  # a narrow panel: more tick labels ran into each other
     ax.set_xlabel("refined jump minus fold [rad/s] (bar: bracket)")
     ax.set_title("jumps against the folds")
     ax.grid(True, axis="x", alpha=0.3)
