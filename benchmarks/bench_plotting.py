@@ -22,7 +22,8 @@ either the main job is run once into a temporary folder first). The earlier comm
 unpacked with ``git archive`` into a temporary folder; each side draws its own copy of DIR in a fresh
 process (``draw_every_figure.py``: kind figures and claim figures, timed inside that process, imports and
 claim judging excluded), alternating old/new and swapping the order every round. Printed: each round's
-drawing seconds and the load average, min and median per side, and their ratios new/old. When
+drawing seconds (wall and CPU: in a main job the drawers share the cores with the cases, so CPU is what the
+figures cost there) and the load average, min and median per side, and their ratios new/old. When
 CJOINT_BENCH_MAIN is set, ``run_all.py plotting`` runs this part too.
 """
 
@@ -163,19 +164,24 @@ def main_job(argv: list[str]) -> None:
         for side, copy in copies.items():
             shutil.copytree(folder, copy)
         times: dict[str, list[float]] = {side: [] for side in sides}
+        cpu: dict[str, list[float]] = {side: [] for side in sides}
         for k in range(args.rounds):
             for side in (("old", "new") if k % 2 == 0 else ("new", "old")):
                 load = os.getloadavg()[0]
                 got = draw_folder(sides[side], copies[side])
                 times[side].append(got["total_s"])
+                cpu[side].append(got.get("cpu_s", float("nan")))
                 print(f"round {k + 1} {side}: {got['figures']} figures of {got['studies']} studies, "
                       f"{got['total_s']:.1f} s (kind figures {got['kind_s']:.1f} s, claim figures "
-                      f"{got['claims_s']:.1f} s), load {load:.1f} -> {os.getloadavg()[0]:.1f}", flush=True)
-        for side, t in times.items():
-            print(f"{side}: min {min(t):.1f} s, median {statistics.median(t):.1f} s")
-        new, old_t = times["new"], times["old"]
-        print(f"new / old: min {min(new) / min(old_t):.2f}, median {statistics.median(new) / statistics.median(old_t):.2f} "
-              f"({args.rounds} alternating rounds against {args.rev})")
+                      f"{got['claims_s']:.1f} s; CPU {cpu[side][-1]:.1f} s), load {load:.1f} -> "
+                      f"{os.getloadavg()[0]:.1f}", flush=True)
+        for what, measured in (("wall", times), ("CPU", cpu)):
+            for side, t in measured.items():
+                print(f"{side} {what}: min {min(t):.1f} s, median {statistics.median(t):.1f} s")
+            new, old_t = measured["new"], measured["old"]
+            print(f"new / old {what}: min {min(new) / min(old_t):.2f}, "
+                  f"median {statistics.median(new) / statistics.median(old_t):.2f} "
+                  f"({args.rounds} alternating rounds against {args.rev})")
 
 
 if __name__ == "__main__":
