@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import plots
-from .common import axis_label, noted, per_case_figures, pyplot, save_figure, title_of
+from .common import axis_label, fixed_grid, noted, per_case_figures, save_figure, text_width, title_of
 
 if TYPE_CHECKING:
     from ..store import StoredStudy
@@ -65,14 +65,28 @@ def _exponent_scale(exponent: np.ndarray):
     return Normalize(vmin=lo, vmax=hi if hi > lo else lo + 1e-9), "viridis"
 
 
+def _point_handles(row: dict[str, Any], names: list[str], labels: list[str], chaotic: bool) -> list:
+    """Legend entries of the study's named points (the thesis's cases, with the response found there) and of
+    the chaotic cross when a point is chaotic."""
+    from matplotlib.lines import Line2D
+
+    handles = []
+    for k, name in enumerate(names):
+        text = labels[k] if k < len(labels) and labels[k] else name
+        handles.append(Line2D([], [], ls="none", marker=MARKERS[k % len(MARKERS)], ms=9, mfc="none",
+                              mec="magenta", mew=2.0, label=f"{text}: here {row.get(f'{name}_response', '?')}"))
+    if chaotic:
+        handles.append(Line2D([], [], ls="none", marker="x", color="gold", ms=7, mew=1.5,
+                              label="chaotic (converged positive exponent)"))
+    return handles
+
+
 @plots("regime_map")
 def plot_regime_map(stored: StoredStudy) -> list[Path]:
     from matplotlib.colors import ListedColormap
-    from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
     from matplotlib.ticker import ScalarFormatter
 
-    plt = pyplot()
     title = title_of(stored)
 
     def draw(row, frame, units, path: Path, note: str) -> Path:
@@ -80,12 +94,17 @@ def plot_regime_map(stored: StoredStudy) -> list[Path]:
         xs, ys = np.unique(frame[px].to_numpy()), np.unique(frame[py].to_numpy())
         starts = sorted(set(int(i) for i in frame["initial"]))
         names, labels = _listed(row, "points.name"), _listed(row, "points.label")
-        fig, axes = plt.subplots(len(starts), 2, figsize=(12.5, 4.6 * len(starts) + 1.2), squeeze=False,
-                                 constrained_layout=True)
         # one colour per class and one exponent scale over every panel, so panels compare
         all_cls, cls_names = _period_classes(frame["period"].to_numpy(dtype=float),
                                              frame["chaotic"].to_numpy(dtype=bool), frame["escaped"].to_numpy(dtype=bool))
         colours = _colours(cls_names)
+        handles = _point_handles(row, names, labels, bool(frame["chaotic"].to_numpy(dtype=bool).any()))
+        head = noted(f"{title}\n{stored.label(row)}", note)
+        # fixed margins: the period legend beside its panel (in the gap), the colour bar inside the
+        # right panel's cell with its labels in the right margin, the points' legend below
+        fig, axes = fixed_grid(len(starts), 2, 12.5, 4.6 + 1.2 / len(starts), head,
+                               gap_x=text_width(cls_names, 8) + 0.6 + 0.95, right=0.95,
+                               bottom=0.6 + 0.32 * -(-len(handles) // 3))
         norm, cmap = _exponent_scale(frame["lyapunov_exponent"].to_numpy(dtype=float))
         shape = (ys.size, xs.size)
         for r, start in enumerate(starts):
@@ -119,19 +138,9 @@ def plot_regime_map(stored: StoredStudy) -> list[Path]:
                            + ("\n(white: escaped, no exponent)" if part["escaped"].any() else ""))
             ax_p.legend(handles=[Patch(facecolor=c, edgecolor="0.5", label=n) for c, n in zip(colours, cls_names)],
                         fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
-        handles = []
-        for k, name in enumerate(names):
-            text = labels[k] if k < len(labels) and labels[k] else name
-            handles.append(Line2D([], [], ls="none", marker=MARKERS[k % len(MARKERS)], ms=9, mfc="none",
-                                  mec="magenta", mew=2.0,
-                                  label=f"{text}: here {row.get(f'{name}_response', '?')}"))
-        if (frame["chaotic"].to_numpy(dtype=bool)).any():
-            handles.append(Line2D([], [], ls="none", marker="x", color="gold", ms=7, mew=1.5,
-                                  label="chaotic (converged positive exponent)"))
         if handles:
-            fig.legend(handles=handles, loc="outside lower center", ncol=min(3, len(handles)), fontsize=9,
-                       frameon=False)
-        fig.suptitle(noted(f"{title}\n{stored.label(row)}", note))
+            fig.legend(handles=handles, loc="lower center", bbox_to_anchor=(0.5, 0.02), ncol=min(3, len(handles)),
+                       fontsize=9, frameon=False)
         return save_figure(fig, path)
 
     return per_case_figures(stored, "regime_map_case-", draw, summary=("share_chaotic", "largest_exponent", "max_period"))
