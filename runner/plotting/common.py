@@ -143,8 +143,7 @@ def scalar_summary(stored, path: Path, columns: Iterable[str], sample: Sample) -
     names = [c for c in columns if c in stored.manifest]
     units = stored.store.manifest_units()
     drawn = {int(r["case"]) for r in sample.rows}
-    fig, axes = pyplot().subplots(1, len(names), figsize=(6.0 * len(names), 4.4), squeeze=False,
-                                  constrained_layout=True)
+    fig, axes = fixed_grid(1, len(names), 6.0 * len(names), 4.4, f"{title_of(stored)}\nevery case, from the manifest")
     x = np.array([as_number(r.get(xname)) for r in rows])
     for ax, name in zip(axes[0], names):
         y = np.array([as_number(r.get(name)) for r in rows])
@@ -155,7 +154,6 @@ def scalar_summary(stored, path: Path, columns: Iterable[str], sample: Sample) -
         ax.set_ylabel(axis_label(name, units.get(name)))
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle(f"{title_of(stored)}\nevery case, from the manifest")
     return save_figure(fig, path)
 
 
