@@ -4,6 +4,7 @@ and the time series beside a phase portrait that several kinds draw."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
@@ -280,6 +281,38 @@ def text_width(texts: Iterable[str], fontsize: float, dpi: float | None = None) 
     return max(widths, default=0.0) / dpi
 
 
+@lru_cache(maxsize=1)
+def _in_view_locator_class():
+    from matplotlib.ticker import AutoLocator
+
+    class InViewLocator(AutoLocator):
+        """matplotlib's default tick locator, returning only the ticks inside the view (with the axis's own
+        tolerance at the ends): the same ticks drawn, with the same labels."""
+
+        def __call__(self):
+            low, high = sorted(self.axis.get_view_interval())
+            close = (high - low) * 1e-10  # matplotlib's _interval_contains_close
+            return [v for v in super().__call__() if low - close <= v <= high + close]
+
+    return AutoLocator, InViewLocator
+
+
+def ticks_in_view(fig) -> None:
+    """Linear axes' default locators swapped for ``InViewLocator``.
+
+    The default returns a tick beyond each end of the view, and the axis makes a Tick for every one (two tick
+    lines, a grid line, two texts: creating ticks is about a third of a grid's drawing) before it drops those
+    outside. Pixel-identical figures (checked on every figure of the main job), ~1/5 fewer ticks made."""
+    auto, in_view = _in_view_locator_class()
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            locator = axis.get_major_locator()
+            if type(locator) is auto:  # log, category, fixed and colour-bar locators stay
+                swapped = in_view()
+                vars(swapped).update(vars(locator))  # its settings too (a figure's locator_params(nbins=...))
+                axis.set_major_locator(swapped)
+
+
 SAVE_DPI = 110  # the resolution of every figure of a study
 
 
@@ -293,6 +326,7 @@ def save_figure(fig, path: Path, dpi: float = SAVE_DPI) -> Path:
     from .reduce import reduce_lines
 
     fig.set_dpi(dpi)
+    ticks_in_view(fig)
     if isinstance(margins := getattr(fig, "cjoint_margins", None), Margins):
         widen_for_y_labels(fig, margins)
     engine = fig.get_layout_engine()
