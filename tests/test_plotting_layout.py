@@ -95,3 +95,40 @@ def test_extremes_on_the_manifest_frame_equal_those_on_its_rows():
     for columns in (["a", "b", "c"], ["b"], ["c", "a", "missing"]):
         assert common.extreme_positions(frame, columns) == common.extreme_positions(rows, columns)
     assert common.extreme_positions(frame, ["a", "c"]) == ([3, 2, 5, 1], ("a", "c"))
+
+
+def test_ticks_in_view_draw_the_labels_the_default_locator_draws(tmp_path):
+    """Only the ticks inside the view are made; the labels drawn are those of matplotlib's own locator, and a
+    figure's own locator settings (nbins) are kept."""
+
+    def figure():
+        fig, ((a, b),) = fixed_grid(1, 2, 10, 4, "ticks")
+        a.plot([0.013, 12.7], [-3.3, 0.41])
+        b.plot([1118.4, 1131.2], [-1e-5, 0.95e-5])
+        b.locator_params(axis="x", nbins=4)
+        fig.set_dpi(common.SAVE_DPI)
+        return fig
+
+    def drawn(fig):
+        fig.canvas.draw()
+        out = []
+        for ax in fig.axes:
+            for axis in (ax.xaxis, ax.yaxis):
+                low, high = sorted(axis.get_view_interval())
+                out.append([t.label1.get_text() for t in axis.get_major_ticks() if low <= t.get_loc() <= high])
+        return out
+
+    reference = figure()
+    expected = drawn(reference)
+    fig = figure()
+    common.ticks_in_view(fig)
+    assert drawn(fig) == expected
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            low, high = sorted(axis.get_view_interval())
+            assert all(low <= v <= high for v in axis.get_major_locator()())
+    assert len(fig.axes[1].xaxis.get_major_locator()()) <= 5  # nbins=4 kept
+    assert sum(len(ax.xaxis.get_major_ticks()) for ax in fig.axes) < sum(
+        len(ax.xaxis.get_major_ticks()) for ax in reference.axes)
+    pyplot().close(fig)
+    pyplot().close(reference)
