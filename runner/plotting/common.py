@@ -4,6 +4,7 @@ and the time series beside a phase portrait that several kinds draw."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
@@ -56,13 +57,19 @@ def spread(n: int, limit: int, include: Iterable[int] = ()) -> list[int]:
     return sorted(picked)
 
 
-def extreme_positions(rows: list[dict[str, Any]], columns: Iterable[str]) -> tuple[list[int], tuple[str, ...]]:
-    """Positions in ``rows`` of the largest and smallest finite value of each column (the columns that have
-    one), and those columns: the cases a reader of a capped figure looks for first."""
+def extreme_positions(rows, columns: Iterable[str]) -> tuple[list[int], tuple[str, ...]]:
+    """Positions in ``rows`` (manifest rows, or a manifest frame) of the largest and smallest finite value of
+    each column (the columns that have one), and those columns: the cases a reader of a capped figure looks
+    for first."""
     positions: list[int] = []
     used: list[str] = []
     for name in dict.fromkeys(columns):
-        values = np.array([as_number(r.get(name)) for r in rows])
+        if hasattr(rows, "columns"):  # a frame: its column at once (a 10,000-case manifest as dicts cost ~1 s)
+            import pandas as pd
+
+            values = pd.to_numeric(rows[name], errors="coerce").to_numpy(dtype=float) if name in rows else np.array([])
+        else:
+            values = np.array([as_number(r.get(name)) for r in rows])
         if not np.isfinite(values).any():
             continue
         positions += [int(np.nanargmax(values)), int(np.nanargmin(values))]
@@ -77,17 +84,18 @@ def sample_cases(stored, limit: int | None = None, include: Iterable[int] = (),
 
     ``include``: case numbers that are always drawn (when the study has them); when the study has more cases
     than ``limit``, so are the cases of the largest and smallest value of each of ``extremes`` (manifest
-    scalars; those it lacks are ignored)."""
-    rows = stored.ok_rows()
+    scalars; those it lacks are ignored). Chosen on the manifest frame; only the sample becomes rows."""
+    manifest = stored.manifest
+    ok = manifest[manifest["status"] == "ok"]
     limit = MAX_PLOTTED_CASES if limit is None else limit
-    at = {int(r["case"]): k for k, r in enumerate(rows)}
+    at = {int(c): k for k, c in enumerate(ok["case"])}
     must = [at[c] for c in include if c in at]
     used: tuple[str, ...] = ()
-    if len(rows) > limit:
-        forced, used = extreme_positions(rows, [c for c in extremes if c in stored.manifest])
+    if len(ok) > limit:
+        forced, used = extreme_positions(ok, [c for c in extremes if c in manifest])
         must += forced
-    keep = spread(len(rows), limit, must)
-    return Sample([rows[k] for k in keep], len(rows), used)
+    keep = spread(len(ok), limit, must)
+    return Sample(ok.iloc[keep].to_dict("records"), len(ok), used)
 
 
 def noted(title: str, note: str) -> str:
@@ -136,8 +144,7 @@ def scalar_summary(stored, path: Path, columns: Iterable[str], sample: Sample) -
     names = [c for c in columns if c in stored.manifest]
     units = stored.store.manifest_units()
     drawn = {int(r["case"]) for r in sample.rows}
-    fig, axes = pyplot().subplots(1, len(names), figsize=(6.0 * len(names), 4.4), squeeze=False,
-                                  constrained_layout=True)
+    fig, axes = fixed_grid(1, len(names), 6.0 * len(names), 4.4, f"{title_of(stored)}\nevery case, from the manifest")
     x = np.array([as_number(r.get(xname)) for r in rows])
     for ax, name in zip(axes[0], names):
         y = np.array([as_number(r.get(name)) for r in rows])
@@ -148,7 +155,6 @@ def scalar_summary(stored, path: Path, columns: Iterable[str], sample: Sample) -
         ax.set_ylabel(axis_label(name, units.get(name)))
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle(f"{title_of(stored)}\nevery case, from the manifest")
     return save_figure(fig, path)
 
 
@@ -174,25 +180,137 @@ def pyplot():
     return plt
 
 
+@dataclass
+class Margins:
+    """Where ``fixed_grid`` put a figure's axes (inches): the figure's size and the room around and between."""
+
+    width: float
+    height: float
+    left: float
+    right: float
+    bottom: float
+    top: float
+    gap_x: float
+    gap_y: float
+    rows: int
+    cols: int
+
+    def apply(self, fig) -> None:
+        axes_w = (self.width - self.left - self.right - self.gap_x * (self.cols - 1)) / self.cols
+        axes_h = (self.height - self.top - self.bottom - self.gap_y * (self.rows - 1)) / self.rows
+        fig.subplots_adjust(left=self.left / self.width, right=1 - self.right / self.width,
+                            bottom=self.bottom / self.height, top=1 - self.top / self.height,
+                            wspace=self.gap_x / axes_w, hspace=self.gap_y / axes_h)
+
+
 def fixed_grid(rows: int, cols: int, width: float, row_height: float, title: str,
                left: float = 0.85, right: float = 0.2, bottom: float = 0.55, gap_x: float = 0.95,
-               gap_y: float = 0.8, **subplot_kw):
+               gap_y: float = 0.8, top: float | None = None, title_size: float | None = None, **subplot_kw):
     """A figure of ``rows`` x ``cols`` axes in fixed margins (inches), for grids whose labels are known short.
 
-    Constrained layout measures every tick label of every axes twice to place them: half the drawing of a
-    24-axes figure. Here the room is given: ``left`` for the y tick labels and label, ``bottom`` for the x tick
-    labels and label, ``gap_x``/``gap_y`` between axes for those and an axes title, and at the top one line per
-    line of the figure's ``title`` plus an axes title. The figure is ``width`` x ``row_height`` per row (inches),
-    the size constrained layout had."""
-    top = 0.32 + 0.22 * (title.count("\n") + 1)  # the figure's title and the top row's axes titles
+    Constrained layout measures every tick label of every axes twice to place them: it was a fifth of all the
+    drawing of the main job, half of a 24-axes figure. Here the room is given: ``left`` for the y tick labels
+    and label, ``bottom`` for the x tick labels and label, ``gap_x``/``gap_y`` between axes for those and an axes
+    title, and ``top`` (default: one line per line of the figure's ``title`` plus an axes title) above. The
+    figure is ``width`` x ``row_height`` per row (inches), the size constrained layout had. ``subplot_kw`` goes
+    to ``subplots`` (``sharex``, ``gridspec_kw``, ...); an empty ``title`` draws none. ``save_figure`` widens
+    ``left`` and ``gap_x`` where the y tick labels the data brought need more (``widen_for_y_labels``)."""
+    if top is None:
+        top = 0.32 + 0.22 * (title.count("\n") + 1)  # the figure's title and the top row's axes titles
     height = row_height * rows  # the size the figure had under constrained layout
     fig, axes = pyplot().subplots(rows, cols, figsize=(width, height), squeeze=False, **subplot_kw)
-    axes_w = (width - left - right - gap_x * (cols - 1)) / cols
-    axes_h = (height - top - bottom - gap_y * (rows - 1)) / rows
-    fig.subplots_adjust(left=left / width, right=1 - right / width, bottom=bottom / height,
-                        top=1 - top / height, wspace=gap_x / axes_w, hspace=gap_y / axes_h)
-    fig.suptitle(title, y=1 - 0.06 / height, va="top")
+    fig.cjoint_margins = Margins(width, height, left, right, bottom, top, gap_x, gap_y, rows, cols)
+    fig.cjoint_margins.apply(fig)
+    if title:
+        fig.suptitle(title, y=1 - 0.06 / height, va="top", **({"fontsize": title_size} if title_size else {}))
     return fig, axes
+
+
+def y_label_room(ax) -> float:
+    """The room (inches) left of ``ax`` its y tick labels, ticks and y label take, from the strings its locator
+    and formatter give for its current limits (measured as text, no layout engine)."""
+    import matplotlib
+    from matplotlib.font_manager import FontProperties
+
+    axis = ax.yaxis
+    params = axis.get_tick_params()
+    room = (params.get("pad", matplotlib.rcParams["ytick.major.pad"])
+            + params.get("size", matplotlib.rcParams["ytick.major.size"])) / 72
+    if params.get("labelleft", True):
+        low, high = sorted(ax.get_ylim())
+        locs = [v for v in axis.get_major_locator()() if low <= v <= high]
+        texts = [t.replace("$", "").replace("\\mathdefault", "").replace("{", "").replace("}", "").replace("^", "")
+                 for t in axis.get_major_formatter().format_ticks(locs)]  # mathtext 10^{-1}: about its plain width
+        size = FontProperties(size=params.get("labelsize", matplotlib.rcParams["ytick.labelsize"])).get_size_in_points()
+        room += text_width(texts, size, ax.figure.dpi)
+    if ax.get_ylabel():
+        room += (axis.label.get_fontsize() * 1.2 + axis.labelpad) / 72
+    return room
+
+
+def widen_for_y_labels(fig, margins: Margins, edge: float = 0.08) -> None:
+    """Widen a ``fixed_grid`` figure's left margin and gaps between columns where its axes' y labels need more
+    room than was given (never narrower): tick labels grow with the data (-0.00050 against 0.5)."""
+    need = [0.0] * margins.cols
+    for ax in fig.axes:
+        spec = ax.get_subplotspec() if hasattr(ax, "get_subplotspec") else None
+        if spec is None or not ax.get_visible():
+            continue
+        need[spec.colspan.start] = max(need[spec.colspan.start], y_label_room(ax))
+    left = max(margins.left, need[0] + edge)
+    gap_x = max([margins.gap_x, *(n + edge for n in need[1:])])
+    if (left, gap_x) != (margins.left, margins.gap_x):
+        margins.left, margins.gap_x = left, gap_x
+        margins.apply(fig)
+
+
+def text_width(texts: Iterable[str], fontsize: float, dpi: float | None = None) -> float:
+    """The width in inches of the widest line of ``texts`` at ``fontsize`` points (0 when there are none): the
+    margin a column of labels of unknown length needs, measured once instead of by a layout engine at every
+    drawing. Measured at the ``dpi`` the figure is saved at (default ``SAVE_DPI``): glyphs are hinted to whole
+    pixels, so a small font's width in inches depends on it."""
+    from matplotlib.backends.backend_agg import RendererAgg
+    from matplotlib.font_manager import FontProperties
+
+    pyplot()  # the rc settings every figure is drawn with
+    dpi = SAVE_DPI if dpi is None else dpi
+    renderer = RendererAgg(1, 1, dpi)
+    font = FontProperties(size=fontsize)
+    lines = dict.fromkeys(line for t in texts for line in t.split("\n"))
+    widths = [renderer.get_text_width_height_descent(line, font, ismath=False)[0] for line in lines]
+    return max(widths, default=0.0) / dpi
+
+
+@lru_cache(maxsize=1)
+def _in_view_locator_class():
+    from matplotlib.ticker import AutoLocator
+
+    class InViewLocator(AutoLocator):
+        """matplotlib's default tick locator, returning only the ticks inside the view (with the axis's own
+        tolerance at the ends): the same ticks drawn, with the same labels."""
+
+        def __call__(self):
+            low, high = sorted(self.axis.get_view_interval())
+            close = (high - low) * 1e-10  # matplotlib's _interval_contains_close
+            return [v for v in super().__call__() if low - close <= v <= high + close]
+
+    return AutoLocator, InViewLocator
+
+
+def ticks_in_view(fig) -> None:
+    """Linear axes' default locators swapped for ``InViewLocator``.
+
+    The default returns a tick beyond each end of the view, and the axis makes a Tick for every one (two tick
+    lines, a grid line, two texts: creating ticks is about a third of a grid's drawing) before it drops those
+    outside. Pixel-identical figures (checked on every figure of the main job), ~1/5 fewer ticks made."""
+    auto, in_view = _in_view_locator_class()
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            locator = axis.get_major_locator()
+            if type(locator) is auto:  # log, category, fixed and colour-bar locators stay
+                swapped = in_view()
+                vars(swapped).update(vars(locator))  # its settings too (a figure's locator_params(nbins=...))
+                axis.set_major_locator(swapped)
 
 
 SAVE_DPI = 110  # the resolution of every figure of a study
@@ -208,6 +326,9 @@ def save_figure(fig, path: Path, dpi: float = SAVE_DPI) -> Path:
     from .reduce import reduce_lines
 
     fig.set_dpi(dpi)
+    ticks_in_view(fig)
+    if isinstance(margins := getattr(fig, "cjoint_margins", None), Margins):
+        widen_for_y_labels(fig, margins)
     engine = fig.get_layout_engine()
     if engine is not None:
         engine.execute(fig)  # where the axes go; it does not depend on the lines, which stay inside them
@@ -242,7 +363,7 @@ def time_and_phase(stored, path: Path, title: str, x: str = "theta", v: str = "o
         cases = sample.read(stored)
     same_grid = len(cases) > 1 and all(len(f) == len(cases[0][1]) for _, f, _ in cases)
     panels = 3 if difference and same_grid else 2
-    fig, axes = pyplot().subplots(1, panels, figsize=(5.5 * panels, 4.2), constrained_layout=True)
+    fig, (axes,) = fixed_grid(1, panels, 5.5 * panels, 4.2, with_note(title, sample), left=0.95, gap_x=1.05)
     ax_t, ax_p = axes[0], axes[1]
     units: dict[str, str] = {}
     for n, (row, frame, units) in enumerate(cases):
@@ -273,5 +394,4 @@ def time_and_phase(stored, path: Path, title: str, x: str = "theta", v: str = "o
         axes[2].set_title("difference to the first case")
         axes[2].grid(True, alpha=0.3)
         axes[2].legend(fontsize=8)
-    fig.suptitle(with_note(title, sample))
     return save_figure(fig, path)
