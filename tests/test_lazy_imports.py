@@ -79,3 +79,15 @@ def test_a_cached_run_leaves_the_integrators_and_plots_unloaded(run_cli, tmp_pat
     stdout, modules = run_cli("run", study, "--out", out)
     assert "1 reused" in stdout
     assert heavy_in(modules) == []
+
+
+def test_the_figure_families_leave_the_integrators_unloaded():
+    """Drawing reads stored results: importing every figure family loads no integrator (scipy.integrate
+    alone costs ~0.6 s in each process that draws, e.g. a small sweep's main process)."""
+    probe = ("import json, sys; from runner.plotting import load_plots; load_plots(); "
+             "print(json.dumps(sorted(sys.modules)))")
+    out = subprocess.run([sys.executable, "-c", probe], cwd=ROOT, capture_output=True, text=True, check=True,
+                         timeout=300)
+    modules = set(json.loads(out.stdout))
+    assert "runner.plotting.harmonic_balance" in modules
+    assert heavy_in(modules, ("numba", "scipy.integrate", "fmpy", "dask")) == []

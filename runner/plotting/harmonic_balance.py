@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
+from math import tau as TWO_PI  # not phase_integration's: importing it pulls in scipy.integrate
 from pathlib import Path
 
 import numpy as np
 
-from ..analysis.forced.phase_integration import TWO_PI
 from ..store import StoredStudy
 from . import plots
 from .common import axis_label, fixed_grid, pyplot, sample_cases, save_figure, title_of, with_note
