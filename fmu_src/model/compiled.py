@@ -23,11 +23,15 @@ Two entry points:
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
 import math
 import multiprocessing
 import os
+import tempfile
 from dataclasses import dataclass
-from typing import Callable
+from pathlib import Path
+from typing import Callable, Iterator
 
 import numpy as np
 
@@ -64,12 +68,62 @@ def jit_pair(kernel: Callable, law: int, grav: int, parallel: bool) -> Callable:
     numba names a function's cache files after its qualified name: renamed per pair, each pair has
     its own index file, so two processes compiling different pairs at once cannot both claim one
     data file of a shared index (which holds the same signature for every pair of a closure).
+    The first compile of the pair in a process waits for any other process compiling it
+    (``CompiledOnce``).
     """
     kernel.__qualname__ = f"{kernel.__qualname__}_law{law}_grav{grav}_{'parallel' if parallel else 'serial'}"
-    return _jit(parallel=parallel)(kernel)
+    dispatcher = _jit(parallel=parallel)(kernel)
+    return dispatcher if numba is None else CompiledOnce(dispatcher)
+
+
+@contextlib.contextmanager
+def compile_lock(dispatcher) -> Iterator[None]:
+    """Hold an exclusive file lock named after ``dispatcher``'s function (and its source file) while its
+    first signature compiles or loads. Without it, the pool's workers, starting a study's chunks at the
+    same moment on an empty cache, each compiled the same kernel (on the 2-core machine: ~10 s of CPU
+    twice over in the main job); with it, the others wait and then load what the first wrote to the
+    disk cache. Where locks are not available (no fcntl, a folder that cannot be written), no lock."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - Windows
+        yield
+        return
+    func = dispatcher.py_func
+    where = hashlib.sha1(func.__code__.co_filename.encode()).hexdigest()[:12]
+    folder = Path(numba.config.CACHE_DIR or tempfile.gettempdir()) / f"cjoint-compile-locks-{os.getuid()}"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        handle = open(folder / f"{func.__module__}.{func.__qualname__}-{where}.lock", "a")
+    except OSError:
+        yield
+        return
+    with handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)  # released on close, or by the system if this process dies
+        yield
+
+
+class CompiledOnce:
+    """A numba dispatcher whose first call in a process compiles (or loads from the disk cache) under
+    ``compile_lock``; every later call goes straight to the dispatcher. Each entry kernel is called with
+    one signature, so once it has one, nothing more is compiled."""
+
+    __slots__ = ("dispatcher",)
+
+    def __init__(self, dispatcher) -> None:
+        self.dispatcher = dispatcher
+
+    def __call__(self, *args):
+        if not self.dispatcher.overloads:
+            with compile_lock(self.dispatcher):
+                self.dispatcher.compile(tuple(numba.typeof(a) for a in args))
+        return self.dispatcher(*args)
 
 
 prange = numba.prange if numba is not None else range
+# A case index as int64 in both loops: numba's parallel loop hands its body an unsigned index, so without
+# the cast a threaded kernel compiled its whole case function (the RK4 and the model inlined) a second
+# time for uint64, next to the int64 one of the first typing pass and of the serial kernel (+2-4 s cold).
+index = np.int64
 
 
 # --------------------------------------------------------------------------- packing
@@ -156,19 +210,35 @@ def _rhs(law, grav, p, s, th, om, phase, inv_i):
     return om, acc
 
 
-@_jit()
-def lanes_rhs(law, grav, params, inv_i, t, y):
+def _lanes_kernel(law: int, grav: int) -> Callable:
+    def kernel(params, inv_i, t, y, phase):
+        n = params.shape[0]
+        out = np.empty(2 * n)
+        for i in range(n):
+            out[i], out[n + i] = _rhs(law, grav, params[i], t, y[i], y[n + i], phase, inv_i[i])
+        return out
+
+    return jit_pair(kernel, law, grav, False)
+
+
+_LANES: dict[tuple[int, int], Callable] = {}
+
+
+def lanes_rhs(law: int, grav: int, params: np.ndarray, inv_i: np.ndarray, t: float, y: np.ndarray) -> np.ndarray:
     """PendulumJoint.rhs of n cases at time t for an adaptive solver's flat state [theta_0..n, omega_0..n].
 
     Why: scipy's solvers call the right-hand side once per stage; on Python floats that costs ~3 us a
     lane plus the call's own list handling (the damping identification: 85k calls, 60 % of its time).
     Same formula as ``_rhs`` (the inertia as a multiplication by ``inv_i``: rounding-level against the
-    model's division)."""
-    n = params.shape[0]
-    out = np.empty(2 * n)
-    for i in range(n):
-        out[i], out[n + i] = _rhs(law, grav, params[i], t, y[i], y[n + i], False, inv_i[i])
-    return out
+    model's division). One compiled kernel per (law, gravity) pair, as the RK4 kernels: with the codes
+    as run-time integers it compiled both laws (the cable law's length and slope, ~2 s cold) for a
+    polynomial study. ``phase`` goes in as a run-time False, so the kernel calls the very ``_rhs`` the
+    RK4 kernels compiled (one signature, from the same disk cache)."""
+    key = (int(law), int(grav))
+    run = _LANES.get(key)
+    if run is None:
+        run = _LANES[key] = _lanes_kernel(*key)
+    return run(params, inv_i, t, y, False)
 
 
 @_jit()
@@ -213,7 +283,7 @@ def _advance_kernel(law: int, grav: int, parallel: bool):
 
     def kernel(p, y, s0, base, nsteps, h, phase, bound, out):
         for j in loop(p.shape[0]):
-            _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j)
+            _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, index(j))
 
     return jit_pair(kernel, law, grav, parallel)
 

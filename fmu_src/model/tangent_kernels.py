@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from .compiled import _jit, jit_pair, prange
+from .compiled import _jit, index, jit_pair, prange
 from .tangent_math import step_matrix, step_state, step_tangent
 
 # --------------------------------------------------------------------------- per-case kernels
@@ -94,7 +94,7 @@ def _strobe_kernel(law: int, grav: int, parallel: bool):
 
     def kernel(q, y, tab, spp, h, nper, extent_from, points, lo, hi):
         for j in loop(q.shape[0]):
-            strobe_case(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+            strobe_case(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, index(j))
 
     return jit_pair(kernel, law, grav, parallel)
 
@@ -104,7 +104,7 @@ def _lyapunov_kernel(law: int, grav: int, parallel: bool):
 
     def kernel(q, y, tv, tab, spp, h, nper, logs):
         for j in loop(q.shape[0]):
-            lyapunov_case(law, grav, q[j], y, tv, tab, spp, h, nper, logs, j)
+            lyapunov_case(law, grav, q[j], y, tv, tab, spp, h, nper, logs, index(j))
 
     return jit_pair(kernel, law, grav, parallel)
 
@@ -114,7 +114,7 @@ def _monodromy_kernel(law: int, grav: int, parallel: bool):
 
     def kernel(q, y, nper, tab, spp, h, mats):
         for j in loop(q.shape[0]):
-            monodromy_case(law, grav, q[j], y, nper, tab, spp, h, mats, j)
+            monodromy_case(law, grav, q[j], y, nper, tab, spp, h, mats, index(j))
 
     return jit_pair(kernel, law, grav, parallel)
 
