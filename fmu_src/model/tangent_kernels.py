@@ -10,7 +10,12 @@ from __future__ import annotations
 import math
 
 from .compiled import _jit, index, jit_pair, prange
-from .tangent_math import step_matrix, step_state, step_tangent
+from .compiled import numba
+from . import tangent_math
+
+# the steps' numba twins (plain Python without numba: these kernels are then never called)
+_steps = tangent_math.compiled_copies() if numba is not None else vars(tangent_math)
+step_state, step_tangent, step_matrix = _steps["step_state"], _steps["step_tangent"], _steps["step_matrix"]
 
 # --------------------------------------------------------------------------- per-case kernels
 

@@ -3,8 +3,8 @@ linearisation, in the forcing phase tau = w t, with every division and forcing c
 
 Why a module of its own: ``compiled_tangent`` drives these functions per case under numba and,
 without numba, over whole batches with numpy. They are written once for both: only numpy
-ufuncs and arithmetic, no scalar-only calls, so the same code runs on floats (compiled, via
-``register_jitable``) and on arrays of cases (plain Python).
+ufuncs and arithmetic, no scalar-only calls, so the same code runs on floats (compiled: the numba
+twins of ``compiled_copies``) and on arrays of cases (plain Python).
 
 Coefficient table (``coefficients``): every term of the equation of motion divided by I w,
 so that a stage is d theta/d tau = omega / w and
@@ -15,28 +15,24 @@ sin of the stage phase, which are the same for every case and every period (a ta
 
 from __future__ import annotations
 
+import types
+from typing import Callable
+
 import numpy as np
 
 from . import compiled as _c
 
-try:
-    from numba.extending import overload as _overload
-except ImportError:  # pragma: no cover - exercised only where numba is absent
-    _overload = None
+_JITABLE: dict[str, tuple[Callable, str]] = {}
 
 
 def _jitable(f=None, *, inline: str = "never"):
-    """Plain Python when called from Python (arrays of cases), compiled when called from a kernel.
+    """Plain Python when called from Python (arrays of cases); ``compiled_copies`` gives its numba twin.
 
-    ``prefer_literal``: a kernel passes the law and gravity codes as constants, so each pair
-    compiles its own small function with the other branches removed. ``inline="always"``
-    (the RK4 steps, straight-line code) splices the step into the kernel's loop at numba's
-    level, which LLVM alone does not do for steps with a sine (a call per step, ~30% slower).
+    ``inline="always"`` (the RK4 steps, straight-line code) splices the step into the kernel's loop at
+    numba's level, which LLVM alone does not do for steps with a sine (a call per step, ~30% slower).
     """
     def wrap(fn):
-        if _overload is not None:
-            _overload(fn, jit_options={"error_model": "numpy"}, prefer_literal=True, strict=False,
-                      inline=inline)(lambda *a: fn)
+        _JITABLE[fn.__name__] = (fn, inline)
         return fn
 
     return wrap if f is None else wrap(f)
@@ -221,3 +217,26 @@ def step_matrix(law, grav, q, th, om, x11, x21, x12, x22, h, tab, m):
     return (th + h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4), om + h6 * (b1 + 2.0 * b2 + 2.0 * b3 + b4),
             x11 + h6 * (e1 + 2.0 * e2 + 2.0 * e3 + e4), x21 + h6 * (f1 + 2.0 * f2 + 2.0 * f3 + f4),
             x12 + h6 * (g1 + 2.0 * g2 + 2.0 * g3 + g4), x22 + h6 * (j1 + 2.0 * j2 + 2.0 * j3 + j4))
+
+
+def compiled_copies() -> dict[str, Callable]:
+    """numba functions of the ``_jitable`` functions above, by name, whose calls to each other go to each
+    other's compiled copy: each is ``numba.njit`` on a copy of the Python function with globals that name
+    the compiled copies. A kernel passes the law and gravity codes as constants, so each pair compiles
+    its own small ``stage`` with the other branches removed; the steps (inline="always") are spliced into
+    the kernel's untyped code and typed there once.
+
+    Why not numba's ``overload`` (as before): an overload with inline="always" compiles the whole step
+    to machine code once to learn its type, never uses that code, and then types it again for the
+    splice; ``stage`` compiled twice per signature. That doubled the tangent kernels' cold compile."""
+    import numba
+
+    scope = dict(globals())
+    copies: dict[str, Callable] = {}
+    for name, (fn, inline) in _JITABLE.items():
+        twin = types.FunctionType(fn.__code__, scope, fn.__name__, fn.__defaults__, fn.__closure__)
+        twin.__qualname__, twin.__doc__ = fn.__qualname__, fn.__doc__
+        # inlined functions are compiled only as part of their callers (whose cache holds them)
+        copies[name] = scope[name] = numba.njit(inline=inline, cache=inline == "never", nogil=True,
+                                                error_model="numpy")(twin)
+    return copies
