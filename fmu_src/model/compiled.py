@@ -231,9 +231,8 @@ def lanes_rhs(law: int, grav: int, params: np.ndarray, inv_i: np.ndarray, t: flo
     lane plus the call's own list handling (the damping identification: 85k calls, 60 % of its time).
     Same formula as ``_rhs`` (the inertia as a multiplication by ``inv_i``: rounding-level against the
     model's division). One compiled kernel per (law, gravity) pair, as the RK4 kernels: with the codes
-    as run-time integers it compiled both laws (the cable law's length and slope, ~2 s cold) for a
-    polynomial study. ``phase`` goes in as a run-time False, so the kernel calls the very ``_rhs`` the
-    RK4 kernels compiled (one signature, from the same disk cache)."""
+    as run-time integers it compiled a second ``_rhs`` and ``joint_torque`` of its own; ``phase`` goes in
+    as a run-time False, so the kernel calls the very ``_rhs`` the RK4 kernels compiled."""
     key = (int(law), int(grav))
     run = _LANES.get(key)
     if run is None:
