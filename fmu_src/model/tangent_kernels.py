@@ -9,9 +9,8 @@ from __future__ import annotations
 
 import math
 
-from .compiled import _jit, index, jit_pair, prange
-from .compiled import numba
 from . import tangent_math
+from .compiled import _jit, index, jit_pair, numba, prange
 
 # the steps' numba twins (plain Python without numba: these kernels are then never called)
 _steps = tangent_math.compiled_copies() if numba is not None else vars(tangent_math)
