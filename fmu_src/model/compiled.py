@@ -272,8 +272,9 @@ def _advance_case(law, grav, p, y, s0, base, nsteps, h, phase, bound, out, j):
 
 
 # Entry kernels, one per (law, gravity, serial/parallel), built in Python on first use: the codes are closure
-# constants, so numba compiles the case loop for that one pair with the other branches removed (with the large
-# cable code merely present in a runtime branch, the polynomial case ran 3x slower) and a process compiles or
+# constants, so the case loop of that one pair has the other branches removed (by LLVM: numba still types and
+# lowers them, its branch pruning takes no literal integers; with the large cable code merely present in a
+# runtime branch, the polynomial case ran 3x slower) and a process compiles or
 # loads from the disk cache only the pairs it uses, each cached under its own name (``jit_pair``).
 # Worker processes run serial and never build the parallel ones.
 

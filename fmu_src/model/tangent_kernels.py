@@ -85,8 +85,9 @@ def monodromy_case(law, grav, q, y, nper, tab, spp, h, mats, j):
 
 
 # Entry kernels: one per (kind, law, gravity, serial/parallel), built in Python on first use. The law and
-# gravity codes are closure constants, so numba compiles the case kernel for that one pair with the other
-# branches removed (with the branches present a step is a function call, ~2x slower) and LLVM inlines it.
+# gravity codes are closure constants, so the case kernel of that one pair has the other branches removed (by
+# LLVM, after numba typed them all; with the branches present a step is a function call, ~2x slower) and LLVM
+# inlines it.
 # A kernel that dispatched on the codes inside compiled code would compile all six pairs on its first call
 # (121 s for monodromy on a cold cache at load 10); here a study pays only for the pairs it uses. The disk
 # cache keys a closure by its cell contents as well. Choosing in Python costs

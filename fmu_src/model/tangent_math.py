@@ -223,7 +223,7 @@ def compiled_copies() -> dict[str, Callable]:
     """numba functions of the ``_jitable`` functions above, by name, whose calls to each other go to each
     other's compiled copy: each is ``numba.njit`` on a copy of the Python function with globals that name
     the compiled copies. A kernel passes the law and gravity codes as constants, so each pair compiles
-    its own small ``stage`` with the other branches removed; the steps (inline="always") are spliced into
+    its own small ``stage`` (the other branches removed by LLVM); the steps (inline="always") are spliced into
     the kernel's untyped code and typed there once.
 
     Why not numba's ``overload`` (as before): an overload with inline="always" compiles the whole step
