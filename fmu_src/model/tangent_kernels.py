@@ -9,8 +9,12 @@ from __future__ import annotations
 
 import math
 
-from .compiled import _jit, jit_pair, prange
-from .tangent_math import step_matrix, step_state, step_tangent
+from . import tangent_math
+from .compiled import _jit, index, jit_pair, numba, prange
+
+# the steps' numba twins (plain Python without numba: these kernels are then never called)
+_steps = tangent_math.compiled_copies() if numba is not None else vars(tangent_math)
+step_state, step_tangent, step_matrix = _steps["step_state"], _steps["step_tangent"], _steps["step_matrix"]
 
 # --------------------------------------------------------------------------- per-case kernels
 
@@ -81,8 +85,9 @@ def monodromy_case(law, grav, q, y, nper, tab, spp, h, mats, j):
 
 
 # Entry kernels: one per (kind, law, gravity, serial/parallel), built in Python on first use. The law and
-# gravity codes are closure constants, so numba compiles the case kernel for that one pair with the other
-# branches removed (with the branches present a step is a function call, ~2x slower) and LLVM inlines it.
+# gravity codes are closure constants, so the case kernel of that one pair has the other branches removed (by
+# LLVM, after numba typed them all; with the branches present a step is a function call, ~2x slower) and LLVM
+# inlines it.
 # A kernel that dispatched on the codes inside compiled code would compile all six pairs on its first call
 # (121 s for monodromy on a cold cache at load 10); here a study pays only for the pairs it uses. The disk
 # cache keys a closure by its cell contents as well. Choosing in Python costs
@@ -94,7 +99,7 @@ def _strobe_kernel(law: int, grav: int, parallel: bool):
 
     def kernel(q, y, tab, spp, h, nper, extent_from, points, lo, hi):
         for j in loop(q.shape[0]):
-            strobe_case(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, j)
+            strobe_case(law, grav, q[j], y, tab, spp, h, nper, extent_from, points, lo, hi, index(j))
 
     return jit_pair(kernel, law, grav, parallel)
 
@@ -104,7 +109,7 @@ def _lyapunov_kernel(law: int, grav: int, parallel: bool):
 
     def kernel(q, y, tv, tab, spp, h, nper, logs):
         for j in loop(q.shape[0]):
-            lyapunov_case(law, grav, q[j], y, tv, tab, spp, h, nper, logs, j)
+            lyapunov_case(law, grav, q[j], y, tv, tab, spp, h, nper, logs, index(j))
 
     return jit_pair(kernel, law, grav, parallel)
 
@@ -114,7 +119,7 @@ def _monodromy_kernel(law: int, grav: int, parallel: bool):
 
     def kernel(q, y, nper, tab, spp, h, mats):
         for j in loop(q.shape[0]):
-            monodromy_case(law, grav, q[j], y, nper, tab, spp, h, mats, j)
+            monodromy_case(law, grav, q[j], y, nper, tab, spp, h, mats, index(j))
 
     return jit_pair(kernel, law, grav, parallel)
 
