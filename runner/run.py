@@ -3,9 +3,10 @@ and reports (the drawing phase, ``runner.drawing``)."""
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Iterator
 
 import os
 
@@ -87,57 +88,112 @@ def compute_study(study: Study, root: Path | str, opts: RunOptions, local_copy: 
     which the returned ``Pending`` keeps for the drawing (``runner.drawing.Drawings`` draws it, then releases).
 
     For a URL root the study is then copied into ``local_copy`` (under that folder's lock too), where it is
-    drawn; without ``local_copy``, or when the run was interrupted, nothing is to be drawn (``job`` None)."""
-    from .drawing import DRAW_FAULT_ENV, DrawJob, Pending
+    drawn; without ``local_copy``, or when the run was interrupted, nothing is to be drawn (``job`` None).
+    ``runner.pipeline`` does the same for several studies at once on one pool."""
+    opened = open_study(study, root, opts)
+    with opened.releasing_on_error():
+        with study_progress(study.name, len(opened.tasks), opts.progress) as advance:
+            outcome: Outcome = execute(opened.tasks, opened.store, opts, on_record=advance)
+        return opened.finish(outcome, opts, local_copy, reference)
 
-    store = open_store(root, study.name)
-    locks = [store.lock(on_wait=_say)]
-    try:
-        summary, outcome = _compute_locked(study, store, opts)
-        job = None
-        if not outcome.interrupted:
-            fault = os.environ.get(DRAW_FAULT_ENV)
-            ref = None if reference is None else str(reference)
-            if not is_url(store.root):
-                job = DrawJob(study.kind, str(store.root), study.name, ref, fault)
-            elif local_copy is not None:
-                copy = _local_copy(store, Path(local_copy), locks)
-                summary.local_copy = copy.dir
-                job = DrawJob(study.kind, str(copy.root), study.name, ref, fault)
-    except BaseException:
+
+class StudyBusy(Exception):
+    """``open_study(wait=False)``: another run holds the study's folder."""
+
+
+@dataclass
+class OpenStudy:
+    """A study whose folder is locked and prepared and whose tasks are built: what its compute phase
+    holds between its start and its manifest (``finish``)."""
+
+    study: Study
+    store: StudyStore
+    locks: list[Any]
+    tasks: list[CaseTask]
+    params: list[dict]
+    units: dict[str, str]
+    started: str  # when it was opened (provenance)
+    start_wall: float
+    waited_s: float = 0.0  # time its results waited for an earlier study of the run: not the study's own
+
+    @contextmanager
+    def releasing_on_error(self) -> Iterator[None]:
+        """Within: an error (or Ctrl-C) releases the study's locks (a ``Pending`` holds them otherwise)."""
+        try:
+            yield
+        except BaseException:
+            self.release()
+            raise
+
+    def release(self) -> None:
+        locks, self.locks = self.locks, []
         for lock in reversed(locks):
             lock.release()
-        raise
-    return Pending(summary, locks, job)
+
+    def finish(self, outcome: Outcome, opts: RunOptions, local_copy: Path | None = None,
+               reference: Path | None = None) -> "Pending":
+        """Manifest, units and provenance of the cases in ``outcome`` (the folder settled), then the drawing's
+        job; the returned ``Pending`` holds the locks."""
+        from .drawing import DRAW_FAULT_ENV, DrawJob, Pending
+
+        with self.releasing_on_error():
+            summary = self._write_results(outcome, opts)
+            job = None
+            if not outcome.interrupted:
+                fault = os.environ.get(DRAW_FAULT_ENV)
+                ref = None if reference is None else str(reference)
+                store = self.store
+                if not is_url(store.root):
+                    job = DrawJob(self.study.kind, str(store.root), self.study.name, ref, fault)
+                elif local_copy is not None:
+                    copy = _local_copy(store, Path(local_copy), self.locks)
+                    summary.local_copy = copy.dir
+                    job = DrawJob(self.study.kind, str(copy.root), self.study.name, ref, fault)
+        locks, self.locks = self.locks, []
+        return Pending(summary, locks, job)
+
+    def _write_results(self, outcome: Outcome, opts: RunOptions) -> StudySummary:
+        import time
+
+        study, store, params, units = self.study, self.store, self.params, self.units
+        remote = is_url(store.root)
+        records = _manifest_records(outcome, params, units)
+        swept = list(study.points[0]) if study.points and study.points[0] else []
+        meta = {"study": study.name, "kind": study.kind, "title": study.spec.title, "source": study.spec.source,
+                "swept": swept, "points": study.points, "reference": study.spec.reference}
+        columns = [*MANIFEST_COLUMNS, *dict.fromkeys(k for p in params for k in p)]  # for a manifest without rows
+        store.write_manifest(records, units, meta, columns, types={**column_types(study.cases), **_list_types(study)})
+        store.write_json(UNITS_NAME, store.units())
+        # written before the drawing: the results are complete whatever becomes of it
+        store.write_json("provenance.json", provenance(study.path, study.content_hash, self.started, now(), {
+            "study": study.name, "kind": study.kind, "overrides": study.overrides, "executor": opts.executor,
+            "workers": opts.workers, "backend": opts.backend or "per study file", "cases": len(self.tasks),
+            "cases_run": outcome.ran, "cases_reused": outcome.skipped, "interrupted": outcome.interrupted,
+            "store": {"location": str(store.location if remote else Path(store.location).resolve()),
+                      "mode": outcome.store_mode, "why": outcome.store_mode_reason},
+            **_fmu_checksums(study, opts.backend)}))
+        wall = time.perf_counter() - self.start_wall - self.waited_s
+        return StudySummary(study.name, store.location, len(self.tasks), outcome.ok, outcome.failed,
+                            outcome.skipped, wall, [], outcome.interrupted)
 
 
-def _compute_locked(study: Study, store: StudyStore, opts: RunOptions) -> tuple[StudySummary, Outcome]:
+def open_study(study: Study, root: Path | str, opts: RunOptions, wait: bool = True) -> OpenStudy:
+    """Lock the study's folder (``wait=False``: raise ``StudyBusy`` if another run holds it, without waiting),
+    prepare it and build its tasks: from here until its drawing is written no other run writes there."""
     import time
 
-    start_wall, started = time.perf_counter(), now()
-    remote = is_url(store.root)
-    store.prepare()
-    tasks, params, units = build_tasks(study, store.root, opts.backend)
-    with study_progress(study.name, len(tasks), opts.progress) as advance:
-        outcome: Outcome = execute(tasks, store, opts, on_record=advance)
-    records = _manifest_records(outcome, params, units)
-    swept = list(study.points[0]) if study.points and study.points[0] else []
-    meta = {"study": study.name, "kind": study.kind, "title": study.spec.title, "source": study.spec.source,
-            "swept": swept, "points": study.points, "reference": study.spec.reference}
-    columns = [*MANIFEST_COLUMNS, *dict.fromkeys(k for p in params for k in p)]  # for a manifest without rows
-    store.write_manifest(records, units, meta, columns, types={**column_types(study.cases), **_list_types(study)})
-    store.write_json(UNITS_NAME, store.units())
-    # written before the drawing: the results are complete whatever becomes of it
-    store.write_json("provenance.json", provenance(study.path, study.content_hash, started, now(), {
-        "study": study.name, "kind": study.kind, "overrides": study.overrides, "executor": opts.executor,
-        "workers": opts.workers, "backend": opts.backend or "per study file", "cases": len(tasks),
-        "cases_run": outcome.ran, "cases_reused": outcome.skipped, "interrupted": outcome.interrupted,
-        "store": {"location": str(store.location if remote else Path(store.location).resolve()),
-                  "mode": outcome.store_mode, "why": outcome.store_mode_reason},
-        **_fmu_checksums(study, opts.backend)}))
-    summary = StudySummary(study.name, store.location, len(tasks), outcome.ok, outcome.failed, outcome.skipped,
-                           time.perf_counter() - start_wall, [], outcome.interrupted)
-    return summary, outcome
+    store = open_store(root, study.name)
+    lock = store.lock(on_wait=_say if wait else _busy)
+    start_wall, started = time.perf_counter(), now()  # a wait for another run is not the study's time
+    opened = OpenStudy(study, store, [lock], [], [], {}, started, start_wall)
+    with opened.releasing_on_error():
+        store.prepare()
+        opened.tasks, opened.params, opened.units = build_tasks(study, store.root, opts.backend)
+    return opened
+
+
+def _busy(message: str) -> None:
+    raise StudyBusy(message)
 
 
 def _local_copy(remote: StudyStore, root: Path, locks: list) -> StudyStore:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
+from contextlib import closing
 from pathlib import Path
 
 
@@ -77,7 +78,7 @@ def _handle(args) -> int:
     from ..execution import RunOptions, one_pool_per_run
     from ..preflight import load_checked_studies
     from ..progress import begin_run, finished_line
-    from ..run import compute_study
+    from ..pipeline import compute_studies
     from ..study import StudyError, parse_override
     from ..study.problems import Problem
 
@@ -115,20 +116,25 @@ def _handle(args) -> int:
             if pending.drawn is not None and pending.drawn.warning:
                 print(f"warning: {pending.drawn.warning}", file=sys.stderr)
 
-    # the studies share the local workers, which end with the studies; each study is drawn in a drawer process
-    # while the next one computes (one study alone: here, nothing to overlap)
-    with one_pool_per_run(), Drawings(opts.workers if len(studies) > 1 else 0) as drawings:
-        for study in studies:
-            pending = compute_study(study, args.out, opts, local, reference)
+    # the studies share the local workers, which end with the studies: a later study's cases start while an
+    # earlier one's still run (runner.pipeline); each study is drawn in a drawer process while the next ones
+    # compute (one study alone: here, nothing to overlap)
+    with one_pool_per_run(), Drawings(opts.workers if len(studies) > 1 else 0) as drawings, \
+            closing(compute_studies(studies, args.out, opts, local, reference)) as computed:
+        interrupted = []
+        for pending in computed:
             print(finished_line(pending.summary.line()), flush=True)  # its cases are done; its figures follow
             drawings.add(pending)
-            drawn(drawings.finished())
-            if pending.summary.interrupted:  # Ctrl-C: the drawings still going are stopped, not waited for
-                for stopped in drawings.stop():
-                    if stopped is not pending:
-                        print(f"{stopped.summary.name}: drawing stopped; run again to draw it")
-                print("interrupted: finished cases are kept; run again to resume")
-                return 130
+            if pending.summary.interrupted:  # Ctrl-C: the studies opened by then are written down as interrupted
+                interrupted.append(pending)
+            else:
+                drawn(drawings.finished())
+        if interrupted:  # the drawings still going are stopped, not waited for
+            for stopped in drawings.stop():
+                if all(stopped is not p for p in interrupted):
+                    print(f"{stopped.summary.name}: drawing stopped; run again to draw it")
+            print("interrupted: finished cases are kept; run again to resume")
+            return 130
         drawn(drawings.finished(wait=True))
     worst = 1 if any(s.failed for s in summaries) else 0
     if not args.no_report:

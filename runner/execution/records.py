@@ -64,6 +64,11 @@ class Outcome:
     store_mode: str | None = None  # who wrote the case files: shared | return | url (None: no case ran on Dask)
     store_mode_reason: str = ""
 
+    def add(self, record: CaseRecord) -> None:
+        """A case run (not reused) by this execution."""
+        self.records.append(record)
+        self.ran += 1
+
     @property
     def failed(self) -> int:
         return sum(1 for r in self.records if not r.ok)

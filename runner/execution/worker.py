@@ -23,20 +23,21 @@ def run_task(task: CaseTask) -> CaseRecord:
     return run_chunk([task])[0]
 
 
-def run_chunk(tasks: list[CaseTask]) -> list[CaseRecord]:
+def run_chunk(tasks: list[CaseTask], tag: int | None = None) -> list[CaseRecord]:
     """Run a chunk of one study's cases, batch by batch, each batch's file written before the next.
 
     The chunk is the unit of scheduling (large, so the scheduler handles few tasks); the batch
     is the unit of computing (small, so a worker's memory and cache footprint stay bounded):
     its size follows the cases' work (``chunks.batch_cases``). In a local pool
     worker each batch's records are also sent to the parent as soon as the batch is done
-    (``report_batches``), so progress follows batches, not chunks.
+    (``report_batches``) as ``(tag, records)``, so progress follows batches, not chunks, and the
+    parent, whose pool runs the chunks of several studies at once, knows whose they are.
     """
     records: list[CaseRecord] = []
     for batch in run_batches(tasks):
         records.extend(batch)
         if _batch_queue is not None:
-            _batch_queue.put(batch)
+            _batch_queue.put((tag, batch))
     return records
 
 
@@ -51,7 +52,7 @@ _batch_queue: Any = None  # the local pool's queue of finished batches, in its w
 
 
 def report_batches(queue: Any) -> None:
-    """Pool worker initializer: send each finished batch's records to the parent through ``queue``."""
+    """Pool worker initializer: send each finished batch's records (with its chunk's tag) through ``queue``."""
     global _batch_queue
     _batch_queue = queue
 
