@@ -23,12 +23,11 @@ import pytest
 
 from runner.cli import main
 from runner.drawing import DRAW_FAULT_ENV
-from runner.execution import VOLATILE_COLUMNS
 from runner.files import LOCK_NAME, TMP_MARK
 from runner.freshness import STAMP_NAME
 from runner.paths import ROOT
 from runner.store import StudyStore
-from run_support import group_alive, write_studies
+from run_support import assert_same_results, group_alive, write_studies
 
 THESIS = [ROOT / "studies" / "thesis" / f"{name}.yaml" for name in ("fig2_5_torque_fit_N3_F20", "table4_2_torque_fit")]
 
@@ -143,30 +142,14 @@ def test_ctrl_c_during_a_drawing_exits_130_at_once_and_leaves_nothing_half_writt
     assert (out / "a" / "plots" / "free_vibration.png").is_file() and "plots" in _stamps(out / "a")
 
 
-def _manifest(study: Path) -> pd.DataFrame:
-    m = pd.read_parquet(study / "cases.parquet")
-    return m[[c for c in m.columns if c not in VOLATILE_COLUMNS]]
-
-
 def test_the_overlapped_run_gives_the_results_of_studies_run_one_at_a_time(tmp_path):
     together, alone = tmp_path / "together", tmp_path / "alone"
     assert main(["run", *map(str, THESIS), "--out", str(together), "-q", "--workers", "2"]) == 0
     for study in THESIS:  # one study per run: drawn in the run's own process, after its computing
         assert main(["run", str(study), "--out", str(alone), "-q", "--workers", "2"]) == 0
+    assert_same_results(together, alone, [study.stem for study in THESIS])
     for study in THESIS:
         a, b = together / study.stem, alone / study.stem
-        stores = StudyStore(together, study.stem), StudyStore(alone, study.stem)
-        cases = stores[0].stored_cases()
-        assert cases and cases == stores[1].stored_cases()
-        for case in cases:  # the same columns, units, key and content digest (batch file names differ)
-            (frame_a, units_a), (frame_b, units_b) = (s.read_case(case, verify=True) for s in stores)
-            pd.testing.assert_frame_equal(frame_a, frame_b)
-            assert units_a == units_b
-            meta_a, meta_b = (s.case_meta(case) for s in stores)
-            assert {k: meta_a[k] for k in ("key", "digest")} == {k: meta_b[k] for k in ("key", "digest")}
-        pd.testing.assert_frame_equal(_manifest(a), _manifest(b))
-        verdicts = [json.loads((d / "verdicts.json").read_text()) for d in (a, b)]
-        assert verdicts[0] == verdicts[1] and verdicts[0]["claims"]
         assert sorted(p.name for p in (a / "plots").iterdir()) == sorted(p.name for p in (b / "plots").iterdir())
 
 
