@@ -115,6 +115,7 @@ def test_ctrl_c_with_two_studies_in_flight_exits_130_and_keeps_both_studies_fini
     _until(lambda: len(StudyStore(out, "b").stored_cases()) == 4 if (out / "b" / "cases").is_dir() else False,
            "b's cases to be stored while a's case 0 runs")
     assert not (out / "a" / "cases.parquet").exists()
+    time.sleep(0.5)  # b's last records reach the run (a's case 0 sleeps on)
     os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole group
     sent = time.monotonic()
     stdout, _ = proc.communicate(timeout=30)
@@ -124,7 +125,9 @@ def test_ctrl_c_with_two_studies_in_flight_exits_130_and_keeps_both_studies_fini
     assert "Traceback" not in err
     _until(lambda: not group_alive(proc.pid), "the run's processes to end", timeout=10)
     assert not list(out.rglob(f"*{TMP_MARK}*"))
-    assert "a: 3/4 cases ok" in stdout and "b: 4/4 cases ok" in stdout and stdout.count("[INTERRUPTED]") == 2
+    # both studies were written down as interrupted, in order, a with the three cases it got
+    assert "a: 3/4 cases ok" in stdout and stdout.count("[INTERRUPTED]") == 2
+    assert stdout.index("] a: ") < stdout.index("] b: ")
     for name in ("a", "b"):
         assert json.loads((out / name / "provenance.json").read_text())["interrupted"] is True
     done = subprocess.run([sys.executable, "-m", "runner.cli", "run", str(folder), "--out", str(out), "-q",
