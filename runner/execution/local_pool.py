@@ -274,12 +274,12 @@ class PoolScheduler:
         """``job``'s records as they come, until its every case is back; the other jobs' records meanwhile are
         kept in theirs. ``idle`` is called whenever the pool is ``hungry`` (to add the next job)."""
         while True:
+            if idle is not None and self.hungry():
+                idle()  # also when ``job`` is done: the pool is fed before the caller finishes it
             yield from job.take()
             if not job.computing:
                 self.jobs.remove(job)
                 return
-            if idle is not None and self.hungry():
-                idle()
             self.step()
 
     def step(self) -> None:
