@@ -11,10 +11,12 @@ import os
 import platform
 import re
 import sys
+import subprocess
 import time
+from contextlib import contextmanager
 from importlib import metadata
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterator
 
 ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # run as `python benchmarks/x.py` from anywhere
@@ -87,3 +89,14 @@ def slug(text: str) -> str:
 
 def load() -> str:
     return "load average " + " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+@contextmanager
+def detached_checkout(rev: str, folder: Path) -> Iterator[Path]:
+    """The commit ``rev`` of this repository checked out in ``folder`` (`git worktree add --detach`), for
+    old-against-new benchmarks run with the same interpreter; the worktree is removed on leaving."""
+    subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "-q", "--detach", str(folder), rev], check=True)
+    try:
+        yield folder
+    finally:
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(folder)], check=False)

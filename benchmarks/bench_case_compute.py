@@ -27,9 +27,10 @@ import subprocess
 import sys
 import tempfile
 import time
+from contextlib import nullcontext
 from pathlib import Path
 
-from _common import ROOT, machine
+from _common import ROOT, detached_checkout, machine
 
 BATCH = 32  # runner.execution.worker.BATCH
 
@@ -92,10 +93,9 @@ def main(argv: list[str]) -> int:
     print(machine())
     times: dict[str, list[dict[str, list[float]]]] = {"old": [], "new": []}
     with tempfile.TemporaryDirectory(prefix="cjoint-bench-compute-") as tmp:
-        old = Path(args.old_source) if args.old_source else Path(tmp) / "old"
-        if not args.old_source:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "-q", "--detach", str(old), args.rev], check=True)
-        try:
+        checkout = (nullcontext(Path(args.old_source)) if args.old_source
+                    else detached_checkout(args.rev, Path(tmp) / "old"))
+        with checkout as old:
             for k in range(args.rounds):
                 for side, source in (("old", old), ("new", ROOT)):
                     load = os.getloadavg()[0]
@@ -105,9 +105,6 @@ def main(argv: list[str]) -> int:
                     print(f"round {k + 1} {side}: warm sum {sum(v[1] for v in got.values()):.1f} s, first sum "
                           f"{sum(v[0] for v in got.values()):.1f} s (load {load:.2f} .. {os.getloadavg()[0]:.2f})",
                           flush=True)
-        finally:
-            if not args.old_source:
-                subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], check=False)
 
     def stats(side: str, name: str, which: int) -> tuple[float, float]:
         values = [r[name][which] for r in times[side] if name in r]

@@ -22,7 +22,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import ROOT, machine, ratio
+from _common import ROOT, detached_checkout, machine, ratio
 
 
 def run_job(source: Path, out: Path, numba_cache: Path) -> float:
@@ -43,9 +43,7 @@ def main(argv: list[str]) -> int:
     print(machine())
     times: dict[str, list[float]] = {"old": [], "new": []}
     with tempfile.TemporaryDirectory(prefix="cjoint-bench-main-") as tmp:
-        old = Path(tmp) / "old"
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "-q", "--detach", str(old), args.rev], check=True)
-        try:
+        with detached_checkout(args.rev, Path(tmp) / "old") as old:
             for k in range(args.rounds):
                 for side, source in (("old", old), ("new", ROOT)):
                     load = os.getloadavg()[0]
@@ -53,8 +51,6 @@ def main(argv: list[str]) -> int:
                     times[side].append(wall)
                     print(f"round {k + 1} {side}: {wall:.1f} s (load {load:.2f} .. {os.getloadavg()[0]:.2f})",
                           flush=True)
-        finally:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], check=False)
     for stat in (min, statistics.median):
         o, n = stat(times["old"]), stat(times["new"])
         print(f"{stat.__name__}: old ({args.rev}) {o:.1f} s, new {n:.1f} s, new/old {n / o:.2f}")

@@ -26,7 +26,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import ROOT, machine, ratio
+from _common import ROOT, detached_checkout, machine, ratio
 
 # Run in the child: the main job's kernel set, at sizes that take milliseconds once compiled.
 CHILD = r"""
@@ -95,9 +95,7 @@ def main(argv: list[str]) -> int:
     walls: dict[str, dict[str, list[float]]] = {s: {"cold": [], "warm": []} for s in ("old", "new")}
     last: dict[str, list] = {}
     with tempfile.TemporaryDirectory(prefix="cjoint-bench-compile-") as tmp:
-        old = Path(tmp) / "old"
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "-q", "--detach", str(old), args.rev], check=True)
-        try:
+        with detached_checkout(args.rev, Path(tmp) / "old") as old:
             for k in range(args.rounds):
                 for side, source in (("old", old), ("new", ROOT)):
                     cache = Path(tmp) / f"numba-{side}-{k}"
@@ -111,8 +109,6 @@ def main(argv: list[str]) -> int:
                           f"({sum(e[3] for e in cold['events']):.1f} s CPU in {len(cold['events'])} top-level "
                           f"compiles); warm {warm['wall']:.2f} s wall, {warm['cpu']:.2f} s CPU "
                           f"(load {load:.2f} .. {os.getloadavg()[0]:.2f})", flush=True)
-        finally:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], check=False)
     for side in ("old", "new"):
         print(f"{side}: top-level compiles of the last round")
         for name, sig, wall, cpu in sorted(last[side], key=lambda e: -e[3]):

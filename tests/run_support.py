@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 # four cheap free-vibration cases (a sweep of the cubic coefficient); {name} is the study's name
@@ -77,3 +80,18 @@ def group_alive(pgid: int) -> bool:
     except ProcessLookupError:
         return False
     return True
+
+
+def launch_run(args: list[str], env: dict[str, str], log: Path) -> subprocess.Popen:
+    """`cjoint run ARGS` in its own process group (stdout piped, stderr into ``log``), not waited for."""
+    with open(log, "w") as err:
+        return subprocess.Popen([sys.executable, "-m", "runner.cli", "run", *args], start_new_session=True,
+                                env={**os.environ, **env}, stdout=subprocess.PIPE, stderr=err, text=True)
+
+
+def wait_until(condition, what: str, timeout: float = 120.0) -> None:
+    """Poll ``condition`` every 50 ms; fail the test naming ``what`` after ``timeout`` seconds."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, f"timed out waiting for {what}"
+        time.sleep(0.05)

@@ -25,7 +25,7 @@ from runner.execution.local_pool import pools_started
 from runner.files import TMP_MARK, FolderLock
 from runner.paths import ROOT
 from runner.store import StudyStore
-from run_support import assert_same_results, group_alive, write_studies
+from run_support import assert_same_results, group_alive, launch_run, wait_until, write_studies
 
 
 def _run(folder: Path, out: Path, *extra: str) -> int:
@@ -40,19 +40,6 @@ def _written_ns(out: Path, name: str, case: int) -> int:
     path = StudyStore(out, name).case_file(case)
     assert path is not None, f"{name} case {case} not stored"
     return Path(path).stat().st_mtime_ns
-
-
-def _launch(args: list[str], env: dict[str, str], log: Path) -> subprocess.Popen:
-    with open(log, "w") as err:
-        return subprocess.Popen([sys.executable, "-m", "runner.cli", "run", *args], start_new_session=True,
-                                env={**os.environ, **env}, stdout=subprocess.PIPE, stderr=err, text=True)
-
-
-def _until(condition, what: str, timeout: float = 120.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not condition():
-        assert time.monotonic() < deadline, f"timed out waiting for {what}"
-        time.sleep(0.05)
 
 
 def test_later_studies_compute_in_the_pool_while_an_earlier_case_runs_and_finish_in_order(
@@ -94,10 +81,10 @@ def test_a_busy_later_folder_is_not_waited_for_ahead_of_its_turn(tmp_path):
     folder, out = write_studies(tmp_path, "a", "b"), tmp_path / "res"
     lock = FolderLock(out / "b").acquire()  # another run holds b
     try:
-        run = _launch([str(folder), "--out", str(out), "-q", "--workers", "2", "--no-report"],
+        run = launch_run([str(folder), "--out", str(out), "-q", "--workers", "2", "--no-report"],
                       {FAULT_ENV: "sleep:a:0"}, tmp_path / "run.err")
         # the look-ahead found b busy while a computed: a was finished all the same, then b is waited for
-        _until(lambda: "waiting for it to finish" in (tmp_path / "run.err").read_text(), "the run to wait for b")
+        wait_until(lambda: "waiting for it to finish" in (tmp_path / "run.err").read_text(), "the run to wait for b")
         assert _status(out, "a") == ["ok"] * 4
         assert not (out / "b" / "cases.parquet").exists()
     finally:
@@ -109,10 +96,10 @@ def test_a_busy_later_folder_is_not_waited_for_ahead_of_its_turn(tmp_path):
 
 def test_ctrl_c_with_two_studies_in_flight_exits_130_and_keeps_both_studies_finished_cases(tmp_path):
     folder, out = write_studies(tmp_path, "a", "b"), tmp_path / "res"
-    proc = _launch([str(folder), "--out", str(out), "-q", "--workers", "2", "--no-report"],
+    proc = launch_run([str(folder), "--out", str(out), "-q", "--workers", "2", "--no-report"],
                    {FAULT_ENV: "sleep:a:0"}, tmp_path / "run.err")
     # a's case 0 sleeps; its other cases and all of b's are computed in the other worker meanwhile
-    _until(lambda: len(StudyStore(out, "b").stored_cases()) == 4 if (out / "b" / "cases").is_dir() else False,
+    wait_until(lambda: len(StudyStore(out, "b").stored_cases()) == 4 if (out / "b" / "cases").is_dir() else False,
            "b's cases to be stored while a's case 0 runs")
     assert not (out / "a" / "cases.parquet").exists()
     time.sleep(0.5)  # b's last records reach the run (a's case 0 sleeps on)
@@ -123,7 +110,7 @@ def test_ctrl_c_with_two_studies_in_flight_exits_130_and_keeps_both_studies_fini
     assert proc.returncode == 130, err
     assert time.monotonic() - sent < 10
     assert "Traceback" not in err
-    _until(lambda: not group_alive(proc.pid), "the run's processes to end", timeout=10)
+    wait_until(lambda: not group_alive(proc.pid), "the run's processes to end", timeout=10)
     assert not list(out.rglob(f"*{TMP_MARK}*"))
     # both studies were written down as interrupted, in order, a with the three cases it got
     assert "a: 3/4 cases ok" in stdout and stdout.count("[INTERRUPTED]") == 2

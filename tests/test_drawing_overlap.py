@@ -27,7 +27,7 @@ from runner.files import LOCK_NAME, TMP_MARK
 from runner.freshness import STAMP_NAME
 from runner.paths import ROOT
 from runner.store import StudyStore
-from run_support import assert_same_results, group_alive, write_studies
+from run_support import assert_same_results, group_alive, launch_run, wait_until, write_studies
 
 THESIS = [ROOT / "studies" / "thesis" / f"{name}.yaml" for name in ("fig2_5_torque_fit_N3_F20", "table4_2_torque_fit")]
 
@@ -35,19 +35,6 @@ THESIS = [ROOT / "studies" / "thesis" / f"{name}.yaml" for name in ("fig2_5_torq
 def _stamps(study: Path) -> dict:
     path = study / STAMP_NAME
     return json.loads(path.read_text()) if path.exists() else {}
-
-
-def _launch(args: list[str], env: dict[str, str], log: Path) -> subprocess.Popen:
-    with open(log, "w") as err:
-        return subprocess.Popen([sys.executable, "-m", "runner.cli", "run", *args], start_new_session=True,
-                                env={**os.environ, **env}, stdout=subprocess.PIPE, stderr=err, text=True)
-
-
-def _until(condition, what: str, timeout: float = 120.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not condition():
-        assert time.monotonic() < deadline, f"timed out waiting for {what}"
-        time.sleep(0.05)
 
 
 def test_a_study_is_drawn_in_another_process_while_the_next_one_computes(tmp_path, monkeypatch):
@@ -67,17 +54,17 @@ def test_a_study_is_drawn_in_another_process_while_the_next_one_computes(tmp_pat
 def test_the_folder_stays_locked_until_its_drawing_is_written_and_a_second_run_waits_then_reuses(tmp_path):
     folder, out = write_studies(tmp_path, "a", "b"), tmp_path / "res"
     release = tmp_path / "release"
-    first = _launch([str(folder), "--out", str(out), "-q", "--workers", "2", "--no-report"],
+    first = launch_run([str(folder), "--out", str(out), "-q", "--workers", "2", "--no-report"],
                     {DRAW_FAULT_ENV: f"hold:a:{release}"}, tmp_path / "first.err")
-    _until(lambda: Path(f"{release}.waiting").exists(), "a's drawing to start")
+    wait_until(lambda: Path(f"{release}.waiting").exists(), "a's drawing to start")
     assert len(pd.read_parquet(out / "a" / "cases.parquet")) == 4  # computed; its figures not yet drawn
     assert not (out / "a" / "plots" / "free_vibration.png").exists()
     with open(out / "a" / LOCK_NAME, "a+") as handle:
         with pytest.raises(BlockingIOError):  # still held by the first run
             fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    second = _launch([str(folder / "a.yaml"), "--out", str(out), "-q", "--workers", "2", "--no-report"], {},
+    second = launch_run([str(folder / "a.yaml"), "--out", str(out), "-q", "--workers", "2", "--no-report"], {},
                      tmp_path / "second.err")
-    _until(lambda: "waiting for it to finish" in (tmp_path / "second.err").read_text(), "the second run to wait")
+    wait_until(lambda: "waiting for it to finish" in (tmp_path / "second.err").read_text(), "the second run to wait")
     release.write_text("")
     first_out, _ = first.communicate(timeout=120)
     second_out, _ = second.communicate(timeout=120)
@@ -117,9 +104,9 @@ def test_a_drawer_that_dies_is_replaced_and_its_study_written_down_as_not_drawn(
 def test_ctrl_c_during_a_drawing_exits_130_at_once_and_leaves_nothing_half_written(tmp_path):
     folder, out = write_studies(tmp_path, "a", "b"), tmp_path / "res"
     never = tmp_path / "never"
-    proc = _launch([str(folder), "--out", str(out), "-q", "--workers", "2"], {DRAW_FAULT_ENV: f"hold:a:{never}"},
+    proc = launch_run([str(folder), "--out", str(out), "-q", "--workers", "2"], {DRAW_FAULT_ENV: f"hold:a:{never}"},
                    tmp_path / "run.err")
-    _until(lambda: Path(f"{never}.waiting").exists() and (out / "b" / "provenance.json").exists(),
+    wait_until(lambda: Path(f"{never}.waiting").exists() and (out / "b" / "provenance.json").exists(),
            "a's drawing to hold and b to be computed")
     time.sleep(0.5)  # b is being drawn or done; a's drawing holds
     os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole group
@@ -129,7 +116,7 @@ def test_ctrl_c_during_a_drawing_exits_130_at_once_and_leaves_nothing_half_writt
     assert proc.returncode == 130, err
     assert time.monotonic() - sent < 10
     assert "Traceback" not in err
-    _until(lambda: not group_alive(proc.pid), "the run's processes to end", timeout=10)
+    wait_until(lambda: not group_alive(proc.pid), "the run's processes to end", timeout=10)
     assert pd.read_parquet(out / "a" / "cases.parquet")["status"].tolist() == ["ok"] * 4
     assert (out / "a" / "provenance.json").is_file()
     assert not list(out.rglob(f"*{TMP_MARK}*"))
