@@ -474,11 +474,10 @@ class StudyStore:
         The case files of one study share their columns' units (each case file also keeps them in
         its own field metadata, which stays the authority)."""
         cases: dict[str, str] = {}
-        self.case_index(refresh=True)  # free when the files are as the index read them (then their schemas are kept)
-        files = self.data_files()
+        self.case_index(refresh=True)  # free when the files are as the index read them; it keeps their schemas
         kept = self._last[2] if self._last is not None else {}
-        schemas = [kept[p] for p in files] if all(isinstance(kept.get(p), pa.Schema) for p in files) else \
-            self._read_schemas(files)
+        schemas = list(kept.values()) if kept and all(isinstance(s, pa.Schema) for s in kept.values()) else \
+            self._read_schemas(self.data_files())
         for schema in schemas:
             for name, unit in _field_units(schema).items():
                 if name != CASE_COLUMN:
